@@ -1,0 +1,123 @@
+"""Every hyperparameter and ablation switch of the agent, in one typed, flat config object.
+
+Each field is overridable by name (a scenario's `agent.params`, `--set agent.params.NAME=VALUE`).
+Fields marked "project choice" are not given by the paper; method.md says why they are set so.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import enum
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from gcvln.errors import ConfigError
+
+
+class Ablation(str, enum.Enum):
+    """The paper's ablations (table 3); `none` is the full approach."""
+
+    NONE = "none"
+    RELAX_CONSTRAINTS = "relax_constraints"
+    NO_WAYPOINT_CONSTRAINTS = "no_waypoint_constraints"
+    NO_OBJECT_CONSTRAINTS = "no_object_constraints"
+    NO_UNARY = "no_unary"
+    NO_MULTI = "no_multi"
+    REARRANGE_TOPOLOGICAL_SORT = "rearrange_topological_sort"
+    RANDOM_SOLUTION_ORDER = "random_solution_order"
+    RANDOM_SOLVER = "random_solver"
+    SIMPLIFY_TREE = "simplify_tree"
+    NO_BACKTRACKING = "no_backtracking"
+
+
+@dataclass(frozen=True)
+class AgentConfig:
+    """Hyperparameters of GC-VLN as this project runs it. Units are in the names."""
+
+    # Constraint library (paper defaults for types 1-5).
+    angle_tolerance_deg: float = 45.0
+    distance_m: float = 1.5
+    distance_tolerance_m: float = 1.5
+    # Project choices: type 6 distance = farther weave object + this, tolerance below.
+    weave_extra_distance_m: float = 1.0
+    weave_distance_tolerance_m: float = 1.0
+    # Project choice: a stated distance d gets tolerance ratio * d.
+    stated_distance_tolerance_ratio: float = 0.5
+
+    # Solver (P1). Project defaults: the paper gives none.
+    exclusion_radius_m: float = 1.0
+    max_solutions: int = 3
+    r_max_m: float = 6.0
+    solver: str = "slsqp"  # slsqp | raster
+    solver_seeds: int = 12
+    solver_grid_m: float = 0.05
+
+    # Navigation tree.
+    max_expansions: int = 40
+    budget_fraction: float = 0.8
+    exploration_branches: int = 2
+
+    # Perception and mapping.
+    map_cell_m: float = 0.05
+    perception_range_m: float = 5.0
+    scan_views: int = 8
+    obstacle_min_height_m: float = 0.1
+    min_sightings: int = 2
+    detection_min_score: float = 0.3
+    label_matcher: str = "lexical"  # lexical | embedding
+
+    # Local motion.
+    waypoint_tolerance_m: float = 0.35
+    unknown_cell_cost: float = 3.0
+    replan_period_s: float = 1.0
+    stuck_timeout_s: float = 6.0
+    sensor_timeout_s: float = 10.0
+
+    # Ablation switch and the seed for every random choice of the agent.
+    ablation: Ablation = Ablation.NONE
+    seed: int = 0
+
+    @classmethod
+    def field_names(cls) -> list[str]:
+        return [f.name for f in dataclasses.fields(cls)]
+
+    def with_params(self, params: Mapping[str, Any]) -> AgentConfig:
+        """A copy with the named fields replaced; unknown names and bad values raise ConfigError."""
+        names = self.field_names()
+        types = {f.name: f.type for f in dataclasses.fields(self)}
+        updates: dict[str, Any] = {}
+        for name, value in params.items():
+            if name not in names:
+                hint = difflib.get_close_matches(name, names, n=1)
+                suggestion = f" (did you mean '{hint[0]}'?)" if hint else ""
+                raise ConfigError(f"unknown agent parameter '{name}'{suggestion}")
+            updates[name] = _coerce(name, str(types[name]), value)
+        return dataclasses.replace(self, **updates)
+
+
+def _coerce(name: str, type_name: str, value: Any) -> Any:
+    try:
+        if type_name == "float":
+            if isinstance(value, bool):
+                raise ValueError
+            return float(value)
+        if type_name == "int":
+            if isinstance(value, bool) or (isinstance(value, float) and not value.is_integer()):
+                raise ValueError
+            return int(value)
+        if type_name == "str":
+            if not isinstance(value, str):
+                raise ValueError
+            return value
+        if type_name == "Ablation":
+            return Ablation(value)
+    except ValueError:
+        pass
+    else:
+        return value
+    if type_name == "Ablation":
+        allowed = ", ".join(a.value for a in Ablation)
+        raise ConfigError(f"agent parameter '{name}': '{value}' is not one of {allowed}")
+    raise ConfigError(f"agent parameter '{name}' must be a {type_name}, got {value!r}")

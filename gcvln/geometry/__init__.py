@@ -1,0 +1,1 @@
+"""Planar geometry shared by the method and the testbench."""

@@ -1,0 +1,47 @@
+"""Benchmark figures: each module `figures_*.py` here defines `measure(quick) -> dict`.
+
+Figures are flat name -> number (or string) pairs; a group that fails reports
+`<group>_error` instead of crashing the whole bench.
+"""
+
+from __future__ import annotations
+
+import importlib
+import logging
+import pkgutil
+from collections.abc import Callable
+from typing import Any
+
+log = logging.getLogger(__name__)
+
+Measure = Callable[[bool], dict[str, Any]]
+
+
+def figure_groups() -> list[tuple[str, Measure]]:
+    import testbench.bench as package
+
+    groups = []
+    for info in sorted(pkgutil.iter_modules(package.__path__), key=lambda i: i.name):
+        if info.name.startswith("figures_"):
+            module = importlib.import_module(f"{package.__name__}.{info.name}")
+            groups.append((info.name.removeprefix("figures_"), module.measure))
+    return groups
+
+
+def measure_all(
+    quick: bool = False,
+    only: list[str] | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for name, measure in figure_groups():
+        if only and name not in only:
+            continue
+        if progress:
+            progress(name)
+        try:
+            out.update(measure(quick))
+        except Exception as exc:  # one broken group must not hide the others' figures
+            log.exception("bench group %s failed", name)
+            out[f"{name}_error"] = f"{type(exc).__name__}: {exc}"
+    return out

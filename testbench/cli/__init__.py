@@ -1,0 +1,94 @@
+"""The `testbench` command: one subcommand per module in testbench/cli/commands/.
+
+Each command module defines NAME, HELP, add_arguments(parser) and run(args) -> exit status.
+Exit 2 always means bad input with a one-line reason; libraries log, only this layer prints.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import logging
+import pkgutil
+import sys
+from collections.abc import Sequence
+from types import ModuleType
+
+from testbench import __version__
+from testbench.errors import TestbenchError
+
+LOG_LEVELS = ("debug", "info", "warning", "error")
+
+
+def _command_modules() -> list[ModuleType]:
+    import testbench.cli.commands as package
+
+    modules = []
+    for info in sorted(pkgutil.iter_modules(package.__path__), key=lambda i: i.name):
+        if info.name.startswith("_"):
+            continue
+        modules.append(importlib.import_module(f"{package.__name__}.{info.name}"))
+    return sorted(modules, key=lambda m: (getattr(m, "ORDER", 100), m.NAME))
+
+
+def _log_level_parent() -> argparse.ArgumentParser:
+    parent = argparse.ArgumentParser(add_help=False)
+    parent.add_argument(
+        "--log-level",
+        choices=LOG_LEVELS,
+        default=argparse.SUPPRESS,
+        help="logging verbosity (default: warning)",
+    )
+    return parent
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parent = _log_level_parent()
+    parser = argparse.ArgumentParser(
+        prog="testbench",
+        description="GC-VLN testbench: run instruction scenarios in simulation or on the robot.",
+        parents=[parent],
+    )
+    parser.add_argument("--version", action="version", version=f"testbench {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for module in _command_modules():
+        command = sub.add_parser(module.NAME, help=module.HELP, description=module.HELP, parents=[parent])
+        module.add_arguments(command)
+        command.set_defaults(_run=module.run)
+    return parser
+
+
+def configure_logging(level_name: str) -> None:
+    logging.basicConfig(
+        level=getattr(logging, level_name.upper()),
+        format="%(levelname)s %(name)s: %(message)s",
+        stream=sys.stderr,
+    )
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    configure_logging(getattr(args, "log_level", "warning"))
+    if not getattr(args, "_run", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args._run(args))
+    except TestbenchError as exc:
+        print(f"testbench {args.command}: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        print(f"testbench {args.command}: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # the method's own errors are bad input too
+        from gcvln.errors import GcvlnError
+
+        if isinstance(exc, GcvlnError):
+            print(f"testbench {args.command}: {exc}", file=sys.stderr)
+            return 2
+        raise
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Subcommands of `testbench`; each module here is one command (see testbench.cli)."""
