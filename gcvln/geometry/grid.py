@@ -23,7 +23,11 @@ class GridFrame:
 
     @classmethod
     def covering(
-        cls, min_xy: tuple[float, float], max_xy: tuple[float, float], cell_m: float, pad_m: float = 0.0
+        cls,
+        min_xy: tuple[float, float],
+        max_xy: tuple[float, float],
+        cell_m: float,
+        pad_m: float = 0.0,
     ) -> GridFrame:
         """The smallest grid covering the box [min_xy, max_xy] grown by pad_m."""
         x0, y0 = min_xy[0] - pad_m, min_xy[1] - pad_m
@@ -49,7 +53,10 @@ class GridFrame:
     def inside(self, cells: npt.ArrayLike) -> npt.NDArray[np.bool_]:
         c = np.asarray(cells)
         return (
-            (c[..., 0] >= 0) & (c[..., 0] < self.shape[0]) & (c[..., 1] >= 0) & (c[..., 1] < self.shape[1])
+            (c[..., 0] >= 0)
+            & (c[..., 0] < self.shape[0])
+            & (c[..., 1] >= 0)
+            & (c[..., 1] < self.shape[1])
         )
 
     @property

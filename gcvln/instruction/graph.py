@@ -173,7 +173,9 @@ def _parse_stage(key: str, value: Any) -> Stage:
     for k in value:
         if str(k).strip().lower() not in known:
             raise InstructionError(f"{key}: unknown key '{k}'")
-    direction = _enum(Direction, _pick(value, _WAYPOINT_KEYS, key, True), f"{key}.waypoint position")
+    direction = _enum(
+        Direction, _pick(value, _WAYPOINT_KEYS, key, True), f"{key}.waypoint position"
+    )
     raw_nodes = _pick(value, _NODES_KEYS, key, False)
     if raw_nodes is None:
         raw_nodes = []

@@ -52,7 +52,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"testbench {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for module in _command_modules():
-        command = sub.add_parser(module.NAME, help=module.HELP, description=module.HELP, parents=[parent])
+        command = sub.add_parser(
+            module.NAME, help=module.HELP, description=module.HELP, parents=[parent]
+        )
         module.add_arguments(command)
         command.set_defaults(_run=module.run)
     return parser

@@ -47,7 +47,7 @@ class BaseDriver(abc.ABC):
         wz = max(-w_max, min(w_max, twist.wz))
         return Twist(twist.vx * scale, twist.vy * scale, wz)
 
-    def tick(self) -> None:
+    def tick(self) -> None:  # noqa: B027 (optional hook)
         """Called periodically (every physics step in simulation): watchdogs and bus I/O."""
 
     @abc.abstractmethod

@@ -17,7 +17,9 @@ BASE_BACKENDS: dict[str, tuple[str, str, str | None]] = {
 def open_base(kind: str, **options: Any) -> BaseDriver:
     """Create and open the base driver `kind` with backend-specific options."""
     if kind not in BASE_BACKENDS:
-        raise BadInputError(f"unknown base backend '{kind}'; known: {', '.join(sorted(BASE_BACKENDS))}")
+        raise BadInputError(
+            f"unknown base backend '{kind}'; known: {', '.join(sorted(BASE_BACKENDS))}"
+        )
     module_name, class_name, extra = BASE_BACKENDS[kind]
     try:
         module = importlib.import_module(module_name)

@@ -15,7 +15,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quick", action="store_true", help="fewer repetitions, for a fast look")
     parser.add_argument("--json", action="store_true", help="print one flat JSON object only")
     parser.add_argument(
-        "--only", action="append", default=None, metavar="GROUP",
+        "--only",
+        action="append",
+        default=None,
+        metavar="GROUP",
         help="run only this figure group (repeatable); groups: " + ", ".join(_group_names()),
     )
 
