@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Protocol, runtime_checkable
 
-from gcvln.types import Detection, PoseStamped, RgbdFrame, Twist
+from gcvln.types import Detection, Observation, PoseStamped, RgbdFrame, Stop, Twist
 
 
 @runtime_checkable
@@ -50,3 +50,10 @@ class LabelMatcher(Protocol):
     def similarity(self, instruction_name: str, detector_label: str) -> float: ...
 
     def matches(self, instruction_name: str, detector_label: str) -> bool: ...
+
+
+@runtime_checkable
+class Agent(Protocol):
+    """A navigation agent driven step by step by a runner; it never reads the wall clock."""
+
+    def step(self, observation: Observation) -> Twist | Stop: ...

@@ -190,3 +190,17 @@ class RobotSpec:
     max_angular_accel_rad_s2: float
     holonomic: bool = True
     extras: dict[str, float] = field(default_factory=dict)
+
+
+@dataclass(frozen=True, eq=False)
+class Observation:
+    """What the runner hands the agent at one control step (any sensor may be silent: None).
+
+    pose: the pose source's newest reading (odom frame); frame: a camera frame that arrived since
+    the previous step, if any; base: the base driver's state, if it reports one.
+    """
+
+    stamp_s: float
+    pose: PoseStamped | None
+    frame: RgbdFrame | None = None
+    base: BaseState | None = None
