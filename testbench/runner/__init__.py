@@ -1,0 +1,1 @@
+"""Episode runner, metrics, suite, recording and reports."""
