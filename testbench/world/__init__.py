@@ -1,0 +1,1 @@
+"""The simulated world's pure geometry: asset catalogue, layout from a scenario, ground truth."""
