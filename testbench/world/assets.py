@@ -16,6 +16,9 @@ from dataclasses import dataclass
 
 Vec3 = tuple[float, float, float]
 
+DOOR_FRAME_POST_M = 0.08  # width of each post of a door frame, inside its length
+DOOR_HEIGHT_M = 2.1  # clear height of a doorway (capped at the wall's height)
+
 
 class Shape(str, enum.Enum):
     """How the world builder models a class; every shape fits its [length, depth, height] box."""
@@ -26,7 +29,7 @@ class Shape(str, enum.Enum):
     CYLINDER = "cylinder"  # upright cylinder, elliptic if length != depth
     FLAT = "flat"  # a thin slab (rug on the floor, picture on a wall)
     TV_ON_STAND = "tv_on_stand"  # a low stand box with a screen on top
-    DOOR_FRAME = "door_frame"  # two posts and a lintel around a clear opening of `length`
+    DOOR_FRAME = "door_frame"  # two posts (DOOR_FRAME_POST_M) and a lintel; opening between
     STAIRS = "stairs"  # steps rising along local +y
 
 

@@ -1,0 +1,1 @@
+"""Scenario files of format testbench/v1: strict models and loading with FILE:LINE errors."""

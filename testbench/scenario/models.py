@@ -1,0 +1,363 @@
+"""Strict pydantic models of every key of scenario format testbench/v1 (docs/scenario-format.md).
+
+Files give angles in degrees and everything else in SI units (metres, seconds, newtons); the
+world frame is x east, y north, z up, yaw counter-clockwise from +x (REP-103).
+"""
+
+from __future__ import annotations
+
+import difflib
+import zlib
+from typing import Annotated, Any, Literal
+
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    Strict,
+    field_validator,
+    model_validator,
+)
+from pydantic_core import PydanticCustomError
+
+from gcvln.config import Ablation, AgentConfig
+from testbench.world.assets import default_catalogue
+
+FORMAT = "testbench/v1"
+
+Num = Annotated[float, Strict()]
+Int = Annotated[int, Strict()]
+Bool = Annotated[bool, Strict()]
+Str = Annotated[str, Strict()]
+Unit = Annotated[float, Strict(), Field(ge=0.0, le=1.0)]
+Positive = Annotated[float, Strict(), Field(gt=0.0)]
+NonNegative = Annotated[float, Strict(), Field(ge=0.0)]
+Vec2 = tuple[Num, Num]
+Vec3 = tuple[Num, Num, Num]
+Color = tuple[Unit, Unit, Unit]
+Size3 = tuple[Positive, Positive, Positive]
+Probability = Unit
+
+
+def did_you_mean(name: str, options: list[str] | tuple[str, ...]) -> str:
+    """' (did you mean 'X'?)' for the option closest to `name`, or ''."""
+    hint = difflib.get_close_matches(name, list(options), n=1)
+    return f" (did you mean '{hint[0]}'?)" if hint else ""
+
+
+class _Strict(BaseModel):
+    """Base of every model: frozen, no unknown keys (reported with a suggestion)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _known_keys(cls, data: Any) -> Any:
+        if isinstance(data, dict):
+            allowed = [f.alias or name for name, f in cls.model_fields.items()]
+            for key in data:
+                if key not in allowed:
+                    raise PydanticCustomError(
+                        "unknown_key",
+                        "unknown key '{key}'{hint}",
+                        {"key": str(key), "hint": did_you_mean(str(key), allowed)},
+                    )
+        return data
+
+
+class Room(_Strict):
+    """An axis-aligned rectangle [min, max] in metres; its four walls are generated."""
+
+    name: Str | None = Field(None, description="the room's name; default room_<n> (1-based)")
+    min: Vec2 = Field(description="south-west corner [x, y], m")
+    max: Vec2 = Field(description="north-east corner [x, y], m; greater than min in x and y")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Room:
+        if self.max[0] <= self.min[0] or self.max[1] <= self.min[1]:
+            raise PydanticCustomError(
+                "room_order",
+                "room max {max} must be greater than min {min} in both x and y",
+                {"max": list(self.max), "min": list(self.min)},
+            )
+        return self
+
+
+class Door(_Strict):
+    """An opening in a wall, centred at `at`; it must lie on one (generated or extra) wall."""
+
+    at: Vec2 = Field(description="centre of the opening on the wall's centre line [x, y], m")
+    width: Positive = Field(0.9, description="clear width of the opening, m")
+    leaf: Bool = Field(False, description="add an open door panel beside the opening")
+
+
+class Wall(_Strict):
+    """An extra straight wall segment from `from` to `to`."""
+
+    model_config = ConfigDict(populate_by_name=True)
+
+    from_: Vec2 = Field(alias="from", description="one end [x, y], m")
+    to: Vec2 = Field(description="the other end [x, y], m")
+    thickness: Positive = Field(0.1, description="m")
+    height: Positive | None = Field(None, description="m; default the world's wall_height")
+
+    @model_validator(mode="after")
+    def _not_point(self) -> Wall:
+        if self.from_ == self.to:
+            raise PydanticCustomError("wall_length", "a wall needs two different ends", {})
+        return self
+
+
+class WorldObject(_Strict):
+    """One object of the asset library placed on the floor."""
+
+    model_config = ConfigDict(populate_by_name=True)
+
+    class_: Str = Field(alias="class", description="asset class (see the list of classes)")
+    at: Vec2 = Field(description="centre of its footprint [x, y], m")
+    yaw: Num = Field(0.0, description="direction of its length axis, degrees CCW from +x")
+    id: Annotated[str, Strict(), Field(pattern=r"^[A-Za-z0-9_-]+$")] | None = Field(
+        None, description="instance name; default <class>_<n>, n counting that class in order"
+    )
+    size: Size3 | None = Field(
+        None, description="[length along its yaw, depth, height], m; default per class"
+    )
+    color: Color | None = Field(None, description="RGB in 0..1; default per class")
+
+    @field_validator("class_")
+    @classmethod
+    def _known_class(cls, value: str) -> str:
+        catalogue = default_catalogue()
+        if value not in catalogue:
+            raise PydanticCustomError(
+                "unknown_class",
+                "unknown object class '{name}'{hint}",
+                {"name": value, "hint": catalogue.suggestion(value)},
+            )
+        return value
+
+
+class World(_Strict):
+    """The simulated world: rooms (their walls generated), doors, extra walls, objects."""
+
+    rooms: list[Room] = Field(default_factory=list)
+    doors: list[Door] = Field(default_factory=list)
+    walls: list[Wall] = Field(default_factory=list)
+    objects: list[WorldObject] = Field(default_factory=list)
+    wall_height: Positive = Field(2.5, description="height of generated walls, m")
+    floor_color: Color = Field((0.8, 0.8, 0.8), description="RGB in 0..1")
+
+
+class Start(_Strict):
+    at: Vec2 = Field(description="[x, y] of the robot's centre, m")
+    yaw: Num = Field(0.0, description="heading, degrees CCW from +x")
+
+
+class Robot(_Strict):
+    model: Str = Field("hexmove_trigger_a", description="the `name` of a robots/*/robot.yaml")
+    start: Start
+
+
+class Goal(_Strict):
+    at: Vec2 = Field(description="[x, y], m")
+    radius: Positive = Field(3.0, description="success radius, m (VLN-CE: 3.0)")
+
+
+class Limits(_Strict):
+    time_s: Positive = Field(300.0, description="simulated seconds before giving up")
+    distance_m: Positive = Field(100.0, description="longest drive before giving up, m")
+
+
+class CameraSettings(_Strict):
+    width: Annotated[int, Strict(), Field(gt=0)] = Field(320, description="pixels")
+    height: Annotated[int, Strict(), Field(gt=0)] = Field(200, description="pixels")
+    rate_hz: Positive = Field(5.0, description="frames per simulated second")
+    depth_noise: Bool = Field(
+        True, description="the preset's nominal stereo depth noise; false = exact depth"
+    )
+
+
+class PoseSettings(_Strict):
+    drift_per_m: NonNegative = Field(0.01, description="nominal drift, metres per metre driven")
+
+
+class Sensors(_Strict):
+    camera: CameraSettings = Field(default_factory=lambda: CameraSettings.model_validate({}))
+    pose: PoseSettings = Field(default_factory=lambda: PoseSettings.model_validate({}))
+
+
+class Agent(_Strict):
+    kind: Literal["gcvln", "reference", "landmark"] = Field(
+        "gcvln",
+        description="gcvln | reference (drives the reference path) | landmark (drives to the "
+        "nearest instance of the last object named)",
+    )
+    decomposer: Literal["rules", "llm"] = "rules"
+    ablation: Ablation = Field(Ablation.NONE, description="one of the paper's ablations")
+    params: dict[str, Any] = Field(
+        default_factory=dict, description="agent hyperparameters by name (gcvln.config)"
+    )
+
+
+class _Fault(_Strict):
+    start_s: NonNegative = Field(0.0, description="simulated time it starts, s")
+    duration_s: Positive | None = Field(None, description="s; default: to the end of the run")
+
+
+def _known_label(value: str) -> str:
+    catalogue = default_catalogue()
+    if value in catalogue.labels:
+        return value
+    if value in catalogue:
+        return catalogue.get(value).label
+    raise PydanticCustomError(
+        "unknown_label",
+        "unknown object label '{name}'{hint}",
+        {"name": value, "hint": catalogue.suggestion(value)},
+    )
+
+
+class CameraDropout(_Fault):
+    type: Literal["camera_dropout"]
+    probability: Probability = Field(description="chance that a frame is lost")
+
+
+class DepthNoise(_Fault):
+    type: Literal["depth_noise"]
+    sigma_at_2m: NonNegative = Field(description="extra depth noise at 2 m, m; grows with z^2")
+
+
+class OdometryDrift(_Fault):
+    type: Literal["odometry_drift"]
+    per_m: NonNegative = Field(description="extra drift, metres per metre driven")
+
+
+class DetectorMiss(_Fault):
+    type: Literal["detector_miss"]
+    probability: Probability = Field(description="chance a visible object is not detected")
+
+
+class DetectorFalsePositive(_Fault):
+    type: Literal["detector_false_positive"]
+    rate_per_frame: NonNegative = Field(description="expected false detections per frame")
+    label: Str = Field(description="the label the false detections get")
+
+    _label = field_validator("label")(_known_label)
+
+
+class DetectorConfusion(_Fault):
+    model_config = ConfigDict(populate_by_name=True)
+
+    type: Literal["detector_confusion"]
+    probability: Probability
+    from_: Str = Field(alias="from", description="the true label")
+    to: Str = Field(description="the label reported instead")
+
+    _labels = field_validator("from_", "to")(_known_label)
+
+
+class CommandLatency(_Fault):
+    type: Literal["command_latency"]
+    latency_s: NonNegative
+
+
+class Push(_Fault):
+    type: Literal["push"]
+    force: Vec3 = Field(description="[x, y, z] in the world frame, N")
+
+
+class SensorStop(_Fault):
+    type: Literal["sensor_stop"]
+    sensor: Literal["camera", "pose"]
+
+
+class BaseSilence(_Fault):
+    type: Literal["base_silence"]
+
+
+class CanFrameDrop(_Fault):
+    type: Literal["can_frame_drop"]
+    probability: Probability
+
+
+Fault = Annotated[
+    CameraDropout
+    | DepthNoise
+    | OdometryDrift
+    | DetectorMiss
+    | DetectorFalsePositive
+    | DetectorConfusion
+    | CommandLatency
+    | Push
+    | SensorStop
+    | BaseSilence
+    | CanFrameDrop,
+    Field(discriminator="type"),
+]
+
+FAULT_TYPES: tuple[str, ...] = (
+    "camera_dropout",
+    "depth_noise",
+    "odometry_drift",
+    "detector_miss",
+    "detector_false_positive",
+    "detector_confusion",
+    "command_latency",
+    "push",
+    "sensor_stop",
+    "base_silence",
+    "can_frame_drop",
+)
+
+StopReason = Literal["stopped", "search_bound", "time_limit", "distance_limit", "fault"]
+
+
+class Expect(_Strict):
+    success: Bool | None = None
+    min_spl: Unit | None = None
+    max_ne: NonNegative | None = Field(None, description="m")
+    max_collisions: Annotated[int, Strict(), Field(ge=0)] | None = None
+    stop_reason: StopReason | None = None
+
+
+class Scenario(_Strict):
+    """One scenario file of format testbench/v1, validated."""
+
+    format: Literal["testbench/v1"] = Field(description="always testbench/v1")
+    name: Annotated[str, Strict(), Field(pattern=r"^[a-z0-9_-]+$")]
+    description: Str = ""
+    seed: Annotated[int, Strict(), Field(ge=0)] = Field(
+        0, description="every random draw derives from it"
+    )
+    world: World | None = Field(None, description="required in simulation")
+    robot: Robot
+    instruction: Str
+    goal: Goal
+    reference_path: Annotated[list[Vec2], Field(min_length=1)] | None = Field(
+        None,
+        description="[[x, y], ...] ending at the goal; default the geodesic shortest path",
+    )
+    limits: Limits = Field(default_factory=lambda: Limits.model_validate({}))
+    sensors: Sensors = Field(default_factory=Sensors)
+    agent: Agent = Field(default_factory=lambda: Agent.model_validate({}))
+    faults: list[Fault] = Field(default_factory=list)
+    expect: Expect | None = None
+
+    @field_validator("instruction")
+    @classmethod
+    def _not_empty(cls, value: str) -> str:
+        if not value.strip():
+            raise PydanticCustomError("empty_instruction", "the instruction is empty", {})
+        return value
+
+    def seed_for(self, stream: str) -> int:
+        """A seed for one named random stream ("camera", "faults", ...), derived from `seed`.
+
+        Stable across runs, processes and Python versions (CRC-32, not hash()).
+        """
+        return zlib.crc32(f"{self.seed}/{stream}".encode()) & 0x7FFFFFFF
+
+    def agent_config(self) -> AgentConfig:
+        """The agent's configuration: its ablation, its params, and a seed derived from ours."""
+        base = AgentConfig(ablation=self.agent.ablation, seed=self.seed_for("agent"))
+        return base.with_params(self.agent.params)
