@@ -1,0 +1,149 @@
+"""Sub-constraint terms (the paper's c^a, c^d and the project's extra terms), vectorised.
+
+Every term is a scalar function of a candidate point v in the map frame (metres): >= 0 means
+satisfied. `evaluate` takes points of shape (N, 2) and returns (N,); `gradient` takes one
+point (2,) and returns d term / d v (2,), for the continuous solver; `bounds` is an axis-aligned
+box (x_min, x_max, y_min, y_max) that contains the whole satisfied set, or None if unbounded.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+import numpy.typing as npt
+
+from gcvln.types import FloatArray
+
+Box = tuple[float, float, float, float]
+
+# Below this radius (m) the direction of v - u is undefined; gradients use the baseline then.
+_EPS_M = 1e-9
+
+
+class Term(Protocol):
+    """One sub-constraint: a function of v that is >= 0 where satisfied."""
+
+    @property
+    def kind(self) -> str: ...
+
+    def evaluate(self, points: npt.ArrayLike) -> FloatArray: ...
+
+    def gradient(self, point: npt.ArrayLike) -> FloatArray: ...
+
+    def bounds(self) -> Box | None: ...
+
+
+def _offsets(points: npt.ArrayLike, centre: tuple[float, float]) -> tuple[FloatArray, FloatArray]:
+    p = np.asarray(points, dtype=float).reshape(-1, 2)
+    dx = p[:, 0] - centre[0]
+    dy = p[:, 1] - centre[1]
+    return dx, dy
+
+
+@dataclass(frozen=True)
+class AngleTerm:
+    """c^a(v|u) = cos(dphi) r - (r - (v - u) . (cos phi, sin phi)), r = |v - u| (paper).
+
+    Satisfied where the angle theta between v - u and phi has cos(theta) >= 1 - cos(dphi):
+    the effective half-angle of the cone is arccos(1 - cos dphi) (73 deg for dphi = 45 deg).
+    """
+
+    centre: tuple[float, float]
+    phi_rad: float
+    dphi_rad: float
+    kind: str = "angle"
+
+    def evaluate(self, points: npt.ArrayLike) -> FloatArray:
+        dx, dy = _offsets(points, self.centre)
+        r = np.hypot(dx, dy)
+        along = dx * math.cos(self.phi_rad) + dy * math.sin(self.phi_rad)
+        return np.asarray(math.cos(self.dphi_rad) * r - (r - along), dtype=float)
+
+    def gradient(self, point: npt.ArrayLike) -> FloatArray:
+        dx, dy = _offsets(point, self.centre)
+        r = float(np.hypot(dx[0], dy[0]))
+        e = np.array([math.cos(self.phi_rad), math.sin(self.phi_rad)])
+        unit = np.array([dx[0], dy[0]]) / r if r > _EPS_M else e
+        return np.asarray((math.cos(self.dphi_rad) - 1.0) * unit + e, dtype=float)
+
+    def bounds(self) -> Box | None:
+        return None
+
+    @property
+    def effective_half_angle_rad(self) -> float:
+        """Half-angle of the satisfied cone: arccos(1 - cos dphi), clipped to [0, pi]."""
+        return math.acos(max(-1.0, min(1.0, 1.0 - math.cos(self.dphi_rad))))
+
+
+@dataclass(frozen=True)
+class DistanceTerm:
+    """c^d(v|u) = dd^2 - (r - d)^2 (paper): satisfied on the annulus d - dd <= r <= d + dd."""
+
+    centre: tuple[float, float]
+    d_m: float
+    dd_m: float
+    kind: str = "distance"
+
+    def evaluate(self, points: npt.ArrayLike) -> FloatArray:
+        dx, dy = _offsets(points, self.centre)
+        r = np.hypot(dx, dy)
+        return np.asarray(self.dd_m**2 - (r - self.d_m) ** 2, dtype=float)
+
+    def gradient(self, point: npt.ArrayLike) -> FloatArray:
+        dx, dy = _offsets(point, self.centre)
+        r = float(np.hypot(dx[0], dy[0]))
+        if r <= _EPS_M:
+            return np.zeros(2)
+        unit = np.array([dx[0], dy[0]]) / r
+        return np.asarray(-2.0 * (r - self.d_m) * unit, dtype=float)
+
+    def bounds(self) -> Box | None:
+        reach = self.d_m + self.dd_m
+        cx, cy = self.centre
+        return (cx - reach, cx + reach, cy - reach, cy + reach)
+
+
+@dataclass(frozen=True)
+class UpperDistanceTerm:
+    """r <= d + dd written as (d + dd) - r: the relax_constraints ablation's distance term."""
+
+    centre: tuple[float, float]
+    limit_m: float
+    kind: str = "upper_distance"
+
+    def evaluate(self, points: npt.ArrayLike) -> FloatArray:
+        dx, dy = _offsets(points, self.centre)
+        return np.asarray(self.limit_m - np.hypot(dx, dy), dtype=float)
+
+    def gradient(self, point: npt.ArrayLike) -> FloatArray:
+        dx, dy = _offsets(point, self.centre)
+        r = float(np.hypot(dx[0], dy[0]))
+        if r <= _EPS_M:
+            return np.zeros(2)
+        return np.asarray(-np.array([dx[0], dy[0]]) / r, dtype=float)
+
+    def bounds(self) -> Box | None:
+        cx, cy = self.centre
+        return (cx - self.limit_m, cx + self.limit_m, cy - self.limit_m, cy + self.limit_m)
+
+
+@dataclass(frozen=True)
+class HalfPlaneTerm:
+    """(v - o) . (cos phi, sin phi) >= 0: v lies beyond o along phi (project choice for "pass")."""
+
+    centre: tuple[float, float]
+    phi_rad: float
+    kind: str = "halfplane"
+
+    def evaluate(self, points: npt.ArrayLike) -> FloatArray:
+        dx, dy = _offsets(points, self.centre)
+        return np.asarray(dx * math.cos(self.phi_rad) + dy * math.sin(self.phi_rad), dtype=float)
+
+    def gradient(self, point: npt.ArrayLike) -> FloatArray:
+        return np.array([math.cos(self.phi_rad), math.sin(self.phi_rad)])
+
+    def bounds(self) -> Box | None:
+        return None

@@ -1,0 +1,84 @@
+"""Constraint solvers: P1 for waypoints (continuous SLSQP or vectorised raster) and objects."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+from gcvln.config import Ablation, AgentConfig
+from gcvln.errors import ConfigError
+from gcvln.graph.library import XY, BoundConstraint
+from gcvln.solver.objects import LabelMatch, ObjectCandidate, ObjectSolution, solve_object
+from gcvln.solver.problem import Reachable, WaypointProblem, WaypointSolution, WaypointSolver
+from gcvln.solver.raster import RandomFeasibleSolver, RasterSolver
+from gcvln.solver.slsqp import SlsqpSolver
+
+SOLVERS: dict[str, Callable[[], WaypointSolver]] = {
+    "slsqp": SlsqpSolver,
+    "raster": RasterSolver,
+}
+"""config.solver -> factory. A new solver is one entry."""
+
+
+def make_waypoint_solver(config: AgentConfig) -> WaypointSolver:
+    """The solver config.solver names; the random_solver ablation overrides it."""
+    if config.ablation is Ablation.RANDOM_SOLVER:
+        return RandomFeasibleSolver()
+    try:
+        return SOLVERS[config.solver]()
+    except KeyError:
+        raise ConfigError(
+            f"agent parameter 'solver': '{config.solver}' is not one of {', '.join(SOLVERS)}"
+        ) from None
+
+
+def waypoint_problem(
+    constraints: Sequence[BoundConstraint],
+    origin_xy: XY,
+    config: AgentConfig,
+    reachable: Reachable | None = None,
+    rng_seed: int | None = None,
+) -> WaypointProblem:
+    """P1 for one waypoint with every hyperparameter from the config."""
+    return WaypointProblem(
+        constraints=tuple(constraints),
+        origin_xy=(float(origin_xy[0]), float(origin_xy[1])),
+        r_max_m=config.r_max_m,
+        max_solutions=config.max_solutions,
+        exclusion_radius_m=config.exclusion_radius_m,
+        reachable=reachable,
+        grid_m=config.solver_grid_m,
+        seeds=config.solver_seeds,
+        rng_seed=config.seed if rng_seed is None else rng_seed,
+    )
+
+
+def solve_waypoint(
+    constraints: Sequence[BoundConstraint],
+    origin_xy: XY,
+    config: AgentConfig,
+    reachable: Reachable | None = None,
+    solver: WaypointSolver | None = None,
+    rng_seed: int | None = None,
+) -> list[WaypointSolution]:
+    """Up to config.max_solutions solutions of P1, best first; [] when infeasible."""
+    problem = waypoint_problem(constraints, origin_xy, config, reachable, rng_seed)
+    return (solver or make_waypoint_solver(config)).solve(problem)
+
+
+__all__ = [
+    "SOLVERS",
+    "LabelMatch",
+    "ObjectCandidate",
+    "ObjectSolution",
+    "RandomFeasibleSolver",
+    "RasterSolver",
+    "Reachable",
+    "SlsqpSolver",
+    "WaypointProblem",
+    "WaypointSolution",
+    "WaypointSolver",
+    "make_waypoint_solver",
+    "solve_object",
+    "solve_waypoint",
+    "waypoint_problem",
+]

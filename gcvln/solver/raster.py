@@ -1,0 +1,113 @@
+"""Raster solvers for P1: lattice points of the search box evaluated at once (vectorised).
+
+The lattice runs through the waypoint's parent with spacing `grid_m` (5 cm by default) and is
+cut to r_max and to the constraints' bounding boxes. Coarse to fine: the lattice with spacing
+`coarse_factor * grid_m` is scored first; each of the k rounds takes its best admissible
+point (at least L from the solutions already taken) and refines it on the fine lattice in a
+window of +-`coarse_factor` fine cells. When the coarse lattice holds no admissible point
+(a feasible region thinner than its spacing), the whole fine lattice is scored instead, so
+"infeasible" is always decided at the fine resolution. coarse_factor=1 is the exhaustive
+search (P1 exact on the fine lattice). `RandomFeasibleSolver` (random_solver ablation) draws
+uniformly among the fine lattice's admissible points.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from gcvln.graph.library import XY
+from gcvln.solver.problem import WaypointProblem, WaypointSolution
+from gcvln.types import FloatArray
+
+Scored = tuple[FloatArray, FloatArray, FloatArray]
+
+
+def _feasible(problem: WaypointProblem, pts: FloatArray, taken: list[XY]) -> Scored:
+    """Admissible, reachable points among `pts`, with objective and margin."""
+    pts, objective, margin = problem.feasible_scored(pts, taken)
+    reach = problem.is_reachable(pts)
+    if not reach.all():
+        pts, objective, margin = pts[reach], objective[reach], margin[reach]
+    return pts, objective, margin
+
+
+def _window(problem: WaypointProblem, centre: FloatArray, half_cells: int) -> FloatArray:
+    offsets = np.arange(-half_cells, half_cells + 1) * problem.grid_m
+    gx, gy = np.meshgrid(centre[0] + offsets, centre[1] + offsets)
+    return np.stack([gx.ravel(), gy.ravel()], axis=1)
+
+
+def _solution(scored: Scored, i: int) -> WaypointSolution:
+    pts, objective, margin = scored
+    return WaypointSolution(
+        (float(pts[i, 0]), float(pts[i, 1])), float(objective[i]), float(margin[i])
+    )
+
+
+def _far_from(pts: FloatArray, xy: XY, radius_m: float) -> np.ndarray:
+    dx, dy = pts[:, 0] - xy[0], pts[:, 1] - xy[1]
+    return np.asarray(dx * dx + dy * dy >= radius_m * radius_m)
+
+
+class RasterSolver:
+    """P1 on the lattice, best first, each next solution at least L from the earlier ones."""
+
+    name = "raster"
+
+    def __init__(self, coarse_factor: int = 4) -> None:
+        self.coarse_factor = max(1, int(coarse_factor))
+
+    def solve(self, problem: WaypointProblem) -> list[WaypointSolution]:
+        if self.coarse_factor > 1:
+            coarse = _feasible(problem, problem.lattice(problem.grid_m * self.coarse_factor), [])
+            if coarse[0].shape[0]:
+                return self._refine(problem, coarse)
+        return self._exhaustive(problem, _feasible(problem, problem.lattice(problem.grid_m), []))
+
+    def _exhaustive(self, problem: WaypointProblem, scored: Scored) -> list[WaypointSolution]:
+        pts, objective, _ = scored
+        alive = np.ones(pts.shape[0], dtype=bool)
+        out: list[WaypointSolution] = []
+        while len(out) < problem.max_solutions and alive.any():
+            idx = np.flatnonzero(alive)
+            i = int(idx[np.argmax(objective[idx])])
+            out.append(_solution(scored, i))
+            alive &= _far_from(pts, out[-1].xy, problem.exclusion_radius_m)
+        return out
+
+    def _refine(self, problem: WaypointProblem, coarse: Scored) -> list[WaypointSolution]:
+        pts, objective, _ = coarse
+        alive = np.ones(pts.shape[0], dtype=bool)
+        taken: list[XY] = []
+        out: list[WaypointSolution] = []
+        while len(out) < problem.max_solutions and alive.any():
+            idx = np.flatnonzero(alive)
+            i = int(idx[np.argmax(objective[idx])])
+            window = _window(problem, pts[i], self.coarse_factor)
+            fine = _feasible(problem, window, taken)
+            if fine[0].shape[0] == 0:  # cannot happen unless reachability is not a pure map
+                alive[i] = False
+                continue
+            best = _solution(fine, int(np.argmax(fine[1])))
+            out.append(best)
+            taken.append(best.xy)
+            alive &= _far_from(pts, best.xy, problem.exclusion_radius_m)
+        return out
+
+
+class RandomFeasibleSolver:
+    """random_solver ablation: uniform random admissible points instead of the maximiser."""
+
+    name = "random"
+
+    def solve(self, problem: WaypointProblem) -> list[WaypointSolution]:
+        scored = _feasible(problem, problem.lattice(problem.grid_m), [])
+        pts = scored[0]
+        rng = np.random.default_rng(problem.rng_seed)
+        alive = np.ones(pts.shape[0], dtype=bool)
+        out: list[WaypointSolution] = []
+        while len(out) < problem.max_solutions and alive.any():
+            i = int(rng.choice(np.flatnonzero(alive)))
+            out.append(_solution(scored, i))
+            alive &= _far_from(pts, out[-1].xy, problem.exclusion_radius_m)
+        return out
