@@ -1,0 +1,206 @@
+"""Occupancy grid in the odom plane: log-odds cells from depth points, free space carved per ray.
+
+The grid grows when observations fall outside it; cell <-> xy goes through `GridFrame`.
+Heights are metres above the floor, which is the odom frame's z = 0 plane.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+import numpy.typing as npt
+
+from gcvln.geometry.grid import GridFrame
+
+log = logging.getLogger(__name__)
+
+BoolArray = npt.NDArray[np.bool_]
+
+
+@dataclass(frozen=True)
+class OccupancyParams:
+    """How depth points become cells. Heights in metres above the floor; log-odds are unitless."""
+
+    cell_m: float = 0.05
+    obstacle_min_height_m: float = 0.1
+    obstacle_max_height_m: float = 1.0  # the robot's full height, mast included
+    max_range_m: float = 5.0
+    logodds_hit: float = 0.9
+    logodds_miss: float = 0.4
+    logodds_min: float = -2.0
+    logodds_max: float = 3.5
+    min_points_per_cell: int = 1
+    azimuth_bins: int = 1440
+    grow_pad_m: float = 3.0
+
+
+class OccupancyGrid:
+    """Occupied / free / unknown cells, an explored mask and the robot-inflated obstacles."""
+
+    def __init__(self, params: OccupancyParams | None = None) -> None:
+        self.params = params or OccupancyParams()
+        self.frame = GridFrame((0.0, 0.0), self.params.cell_m, (0, 0))
+        self._logodds = np.zeros((0, 0), dtype=np.float32)
+        self._observed = np.zeros((0, 0), dtype=bool)
+        self.version = 0  # bumped whenever any cell changes, so planners know to replan
+        self._inflated_cache: tuple[int, float, BoolArray] | None = None
+
+    # --- layers ---------------------------------------------------------------------------
+    @property
+    def occupied(self) -> BoolArray:
+        return self._logodds > 0.0
+
+    @property
+    def free(self) -> BoolArray:
+        return self._observed & (self._logodds <= 0.0)
+
+    @property
+    def unknown(self) -> BoolArray:
+        return ~self._observed
+
+    @property
+    def explored(self) -> BoolArray:
+        return self._observed.copy()
+
+    @property
+    def logodds(self) -> npt.NDArray[np.float32]:
+        return self._logodds.copy()
+
+    def inflated(self, radius_m: float) -> BoolArray:
+        """Occupied cells grown by a disc of radius_m: cells the robot's centre must not enter."""
+        cache = self._inflated_cache
+        if cache is not None and cache[0] == self.version and cache[1] == radius_m:
+            return cache[2]
+        occ = self.occupied.astype(np.uint8)
+        r = max(0, math.ceil(radius_m / self.frame.cell_m - 0.5))
+        if r > 0 and occ.size:
+            yy, xx = np.mgrid[-r : r + 1, -r : r + 1]
+            kernel = ((xx * xx + yy * yy) * self.frame.cell_m**2 <= radius_m**2).astype(np.uint8)
+            out = cv2.dilate(occ, kernel) > 0
+        else:
+            out = occ > 0
+        self._inflated_cache = (self.version, radius_m, out)
+        return out
+
+    # --- growth ---------------------------------------------------------------------------
+    def ensure_covers(self, min_xy: tuple[float, float], max_xy: tuple[float, float]) -> None:
+        """Grow the arrays (by whole cells, keeping old cells' positions) to cover the box."""
+        cell = self.params.cell_m
+        rows, cols = self.frame.shape
+        if rows and cols:
+            x0, x1, y0, y1 = self.frame.extent_xy
+            if min_xy[0] >= x0 and min_xy[1] >= y0 and max_xy[0] < x1 and max_xy[1] < y1:
+                return
+            pad = self.params.grow_pad_m
+            add_left = max(0, math.ceil((x0 - min_xy[0] + pad) / cell)) if min_xy[0] < x0 else 0
+            add_down = max(0, math.ceil((y0 - min_xy[1] + pad) / cell)) if min_xy[1] < y0 else 0
+            add_right = max(0, math.ceil((max_xy[0] - x1 + pad) / cell)) if max_xy[0] >= x1 else 0
+            add_up = max(0, math.ceil((max_xy[1] - y1 + pad) / cell)) if max_xy[1] >= y1 else 0
+            new_shape = (rows + add_down + add_up, cols + add_left + add_right)
+            origin = (x0 - add_left * cell, y0 - add_down * cell)
+            logodds = np.zeros(new_shape, dtype=np.float32)
+            observed = np.zeros(new_shape, dtype=bool)
+            logodds[add_down : add_down + rows, add_left : add_left + cols] = self._logodds
+            observed[add_down : add_down + rows, add_left : add_left + cols] = self._observed
+        else:
+            pad = self.params.grow_pad_m
+            # Anchor the origin on a multiple of the cell size so maps of one run line up.
+            ox = math.floor((min_xy[0] - pad) / cell) * cell
+            oy = math.floor((min_xy[1] - pad) / cell) * cell
+            new_shape = (
+                math.ceil((max_xy[1] + pad - oy) / cell) + 1,
+                math.ceil((max_xy[0] + pad - ox) / cell) + 1,
+            )
+            origin = (ox, oy)
+            logodds = np.zeros(new_shape, dtype=np.float32)
+            observed = np.zeros(new_shape, dtype=bool)
+        log.debug("occupancy grid grows to %s cells, origin %s", new_shape, origin)
+        self.frame = GridFrame(origin, cell, new_shape)
+        self._logodds, self._observed = logodds, observed
+        self.version += 1
+
+    # --- updates --------------------------------------------------------------------------
+    def integrate(self, points_xyz: npt.NDArray[np.float32], origin_xyz: npt.ArrayLike) -> None:
+        """Fold one frame's odom-frame points, seen from `origin_xyz` (the camera), into the grid.
+
+        Points between the obstacle heights mark their cells occupied; floor points mark their
+        cells free; along each azimuth the cells from the nearest floor point seen to the first
+        obstacle (or the farthest point) are carved free. Cells nearer than the nearest floor point
+        stay as they were: the camera cannot see whether something low stands there.
+        """
+        p = self.params
+        origin = np.asarray(origin_xyz, dtype=np.float32)
+        if points_xyz.shape[0] == 0:
+            return
+        d = points_xyz[:, :2] - origin[:2]
+        rng = np.hypot(d[:, 0], d[:, 1])
+        keep = rng <= p.max_range_m
+        h = points_xyz[:, 2]
+        obstacle = keep & (h >= p.obstacle_min_height_m) & (h <= p.obstacle_max_height_m)
+        floor = keep & (h < p.obstacle_min_height_m)
+        reach = min(float(rng.max()), p.max_range_m)
+        self.ensure_covers(
+            (float(origin[0]) - reach - p.cell_m, float(origin[1]) - reach - p.cell_m),
+            (float(origin[0]) + reach + p.cell_m, float(origin[1]) + reach + p.cell_m),
+        )
+        frame = self.frame
+        shape = frame.shape
+        n_cells = shape[0] * shape[1]
+
+        # Occupied cells of this frame.
+        occ_cells = frame.to_cell(points_xyz[obstacle, :2])
+        occ_lin = occ_cells[:, 0] * shape[1] + occ_cells[:, 1]
+        counts = np.bincount(occ_lin, minlength=n_cells)
+        occ_mask = (counts >= p.min_points_per_cell).reshape(shape)
+
+        # Free cells of this frame: floor hits and the carved wedge per azimuth bin.
+        nb = p.azimuth_bins
+        az = np.arctan2(d[:, 1], d[:, 0])
+        bins = ((az + math.pi) * (nb / (2 * math.pi))).astype(np.int64) % nb
+        near = np.full(nb, np.inf, dtype=np.float32)
+        np.minimum.at(near, bins[floor], rng[floor])
+        far = np.full(nb, -1.0, dtype=np.float32)
+        np.maximum.at(far, bins[keep], rng[keep])
+        first_hit = np.full(nb, np.inf, dtype=np.float32)
+        np.minimum.at(first_hit, bins[obstacle], rng[obstacle])
+        far = np.minimum(np.minimum(far, first_hit - 0.5 * p.cell_m), p.max_range_m)
+
+        free_mask = np.zeros(shape, dtype=bool)
+        fl_cells = frame.to_cell(points_xyz[floor, :2])
+        free_mask[fl_cells[:, 0], fl_cells[:, 1]] = True
+        c0 = frame.to_cell(origin[:2] - reach)
+        c1 = frame.to_cell(origin[:2] + reach)
+        r0, r1 = max(int(c0[0]), 0), min(int(c1[0]) + 1, shape[0])
+        k0, k1 = max(int(c0[1]), 0), min(int(c1[1]) + 1, shape[1])
+        if r1 > r0 and k1 > k0:
+            xs = frame.origin_xy[0] + (np.arange(k0, k1, dtype=np.float32) + 0.5) * p.cell_m
+            ys = frame.origin_xy[1] + (np.arange(r0, r1, dtype=np.float32) + 0.5) * p.cell_m
+            dx = xs[None, :] - origin[0]
+            dy = ys[:, None] - origin[1]
+            cr = np.hypot(dx, dy)
+            cb = ((np.arctan2(dy, dx) + math.pi) * (nb / (2 * math.pi))).astype(np.int64) % nb
+            wedge = (cr >= near[cb]) & (cr <= far[cb])
+            free_mask[r0:r1, k0:k1] |= wedge
+        free_mask &= ~occ_mask
+
+        lo = self._logodds
+        lo[occ_mask] = np.minimum(lo[occ_mask] + p.logodds_hit, p.logodds_max)
+        lo[free_mask] = np.maximum(lo[free_mask] - p.logodds_miss, p.logodds_min)
+        self._observed |= occ_mask | free_mask
+        self.version += 1
+
+    def mark_free_disc(self, center_xy: tuple[float, float], radius_m: float) -> None:
+        """Mark a disc free and explored: where the robot stands there is no obstacle."""
+        self.ensure_covers(
+            (center_xy[0] - radius_m, center_xy[1] - radius_m),
+            (center_xy[0] + radius_m, center_xy[1] + radius_m),
+        )
+        xs, ys = self.frame.cell_centres()
+        disc = (xs - center_xy[0]) ** 2 + (ys - center_xy[1]) ** 2 <= radius_m**2
+        self._logodds[disc] = np.minimum(self._logodds[disc], self.params.logodds_min)
+        self._observed |= disc
+        self.version += 1
