@@ -42,12 +42,18 @@ class Geometry(_Strict):
     body_height_m: float = Field(gt=0)
     full_height_m: float = Field(gt=0)
     wheel_reach_m: float = Field(gt=0)
+    body_radius_m: float = Field(default=0.3, gt=0)
+    ground_clearance_m: float = Field(default=0.04, ge=0)
+    mast_radius_m: float = Field(default=0.02, gt=0)
 
 
 class Mass(_Strict):
     body_kg: float = Field(gt=0)
     wheel_kg: float = Field(gt=0)
     body_com_z_m: float = Field(gt=0)
+    mast_kg: float = Field(default=0.3, gt=0)
+    camera_kg: float = Field(default=0.3, gt=0)
+    pose_sensor_kg: float = Field(default=0.055, gt=0)
 
 
 class Limits(_Strict):
@@ -89,6 +95,9 @@ class PoseSensorModel(_Strict):
     mount_rpy_deg: tuple[float, float, float]
     rate_hz: float = Field(gt=0)
     drift_per_m: float = Field(ge=0)
+    yaw_drift_ratio: float = Field(default=0.2, ge=0)
+    confidence_drop_rate_hz: float = Field(default=0.0, ge=0)
+    confidence_drop_duration_s: float = Field(default=1.0, ge=0)
 
 
 class Sensors(_Strict):

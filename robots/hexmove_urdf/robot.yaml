@@ -21,11 +21,17 @@ geometry:
   body_height_m: 0.35                # assumption
   full_height_m: 1.0                 # assumption (camera mast included)
   wheel_reach_m: 0.36
+  body_radius_m: 0.30                # assumption (the wheels stick out to wheel_reach_m)
+  ground_clearance_m: 0.04           # assumption: underside of the body above the floor
+  mast_radius_m: 0.02                # assumption: camera mast tube
 
 mass:
   body_kg: 17.8
   wheel_kg: 1.6
   body_com_z_m: 0.14
+  mast_kg: 0.3                       # assumption
+  camera_kg: 0.3                     # assumption (Gemini 336L with bracket)
+  pose_sensor_kg: 0.055              # T265 datasheet
 
 limits:
   max_linear_speed_m_s: 0.8          # assumption
@@ -57,6 +63,9 @@ sensors:
     mount_rpy_deg: [0.0, 0.0, 0.0]
     rate_hz: 200
     drift_per_m: 0.01
+    yaw_drift_ratio: 0.2             # assumption: mean |yaw error| per metre = ratio * drift_per_m (rad)
+    confidence_drop_rate_hz: 0.005   # assumption: how often tracking confidence drops to low
+    confidence_drop_duration_s: 1.0  # assumption
 
 can:
   bitrate: 500000
@@ -75,10 +84,18 @@ assumptions:
   - geometry.footprint_radius_m
   - geometry.body_height_m
   - geometry.full_height_m
+  - geometry.body_radius_m
+  - geometry.ground_clearance_m
+  - geometry.mast_radius_m
+  - mass.mast_kg
+  - mass.camera_kg
   - limits.max_linear_speed_m_s
   - limits.max_angular_speed_rad_s
   - limits.max_linear_accel_m_s2
   - limits.max_angular_accel_rad_s2
   - sensors.camera.mount_xyz_m
   - sensors.pose.mount_xyz_m
+  - sensors.pose.yaw_drift_ratio
+  - sensors.pose.confidence_drop_rate_hz
+  - sensors.pose.confidence_drop_duration_s
   - can.feedback_period_s

@@ -1,0 +1,127 @@
+"""The virtual T265: base_link pose in a drifting odom frame, sampled every physics step.
+
+Frames (REP-105): odom is the start pose of base_link (x forward at start, y left, z up); the
+sensor reports base_link in odom, already converted from the T265's own axes and mount.
+
+Drift model: the position error e (m, odom frame) is a random walk with independent Gaussian
+increments driven by the distance travelled. With k the drift rate (drift_per_m plus any
+odometry_drift fault's per_m) and B = integral of k ds the "drift budget" (B = k D after D
+metres at a constant k), each step adds N(0, (2/pi) ((B + dB)^2 - B^2)) to each axis. The
+per-axis variance after D metres is then (2/pi) (k D)^2, and the norm of a 2-D isotropic
+Gaussian with that variance has expectation sqrt(pi/2) sqrt(2/pi) k D = k D: the mean
+position error after D metres equals drift_per_m x D exactly, while the walk keeps
+independent increments. Yaw drifts the same way with B_yaw = yaw_drift_ratio x B (rad) and
+1-D variance (pi/2) B_yaw^2, so E|yaw error| = yaw_drift_ratio x k x D. The errors are added
+to the true odom pose (position error does not follow from yaw error: a simplification).
+Tracking confidence is 3 (high) except during drops (Poisson, confidence_drop_rate_hz) to 1.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from gcvln.types import Pose2D, PoseStamped, Twist, wrap_angle
+from testbench.robot_model import PoseSensorModel
+from testbench.sim.faults import FaultSchedule
+
+CONFIDENCE_HIGH = 3
+CONFIDENCE_LOW = 1
+
+
+@dataclass(frozen=True)
+class PoseSettings:
+    """The scenario's `sensors.pose`: nominal drift as a fraction of distance travelled."""
+
+    drift_per_m: float = 0.01
+
+    def __post_init__(self) -> None:
+        if not (self.drift_per_m >= 0.0 and math.isfinite(self.drift_per_m)):
+            raise ValueError(f"drift_per_m must be a finite number >= 0, got {self.drift_per_m}")
+
+
+class SimPoseSensor:
+    """Integrates the drift every physics step; `read()` is the PoseSource port."""
+
+    def __init__(
+        self,
+        model: PoseSensorModel,
+        settings: PoseSettings,
+        start: Pose2D,
+        faults: FaultSchedule,
+    ) -> None:
+        self.model = model
+        self.settings = settings
+        self._start_inv = start.inverse()
+        self._faults = faults
+        self._rng = faults.rng("pose")
+        self._confidence_rng = faults.rng("pose_confidence")
+        self._last_true = start
+        self._distance_m = 0.0
+        self._budget = 0.0
+        self._err_xy = np.zeros(2)
+        self._err_yaw = 0.0
+        self._drop_until_s = -math.inf
+        self._next_drop_s = self._draw_next_drop(0.0)
+        self._latest = PoseStamped(Pose2D(), 0.0, CONFIDENCE_HIGH, Twist())
+
+    def _draw_next_drop(self, now_s: float) -> float:
+        rate = self.model.confidence_drop_rate_hz
+        if rate <= 0.0:
+            return math.inf
+        return now_s + float(self._confidence_rng.exponential(1.0 / rate))
+
+    def update(self, true_pose: Pose2D, twist: Twist, now_s: float) -> None:
+        """Advance the drift to the base's true world pose at now_s (every physics step)."""
+        ds = true_pose.distance_to(self._last_true)
+        self._last_true = true_pose
+        if ds > 0.0:
+            self._distance_m += ds
+            k = self.settings.drift_per_m + self._faults.total("odometry_drift", now_s, "per_m")
+            if k > 0.0:
+                b0, b1 = self._budget, self._budget + k * ds
+                self._budget = b1
+                var_xy = (2.0 / math.pi) * (b1 * b1 - b0 * b0)
+                ratio = self.model.yaw_drift_ratio
+                var_yaw = (math.pi / 2.0) * ratio * ratio * (b1 * b1 - b0 * b0)
+                draw = self._rng.standard_normal(3)
+                self._err_xy += draw[:2] * math.sqrt(var_xy)
+                self._err_yaw += float(draw[2]) * math.sqrt(var_yaw)
+        if now_s >= self._next_drop_s:
+            self._drop_until_s = now_s + self.model.confidence_drop_duration_s
+            self._next_drop_s = self._draw_next_drop(now_s)
+        confidence = CONFIDENCE_LOW if now_s < self._drop_until_s else CONFIDENCE_HIGH
+        odom_true = self._start_inv.compose(true_pose)
+        estimate = Pose2D(
+            odom_true.x + float(self._err_xy[0]),
+            odom_true.y + float(self._err_xy[1]),
+            wrap_angle(odom_true.yaw + self._err_yaw),
+        )
+        self._latest = PoseStamped(estimate, now_s, confidence, twist)
+
+    def read(self) -> PoseStamped | None:
+        """The newest pose (odom frame), or None while a sensor_stop fault silences the sensor."""
+        if self._faults.sensor_stopped("pose", self._latest.stamp_s):
+            return None
+        return self._latest
+
+    @property
+    def estimate(self) -> Pose2D:
+        """The current odom-frame estimate, regardless of faults (for the camera's pose)."""
+        return self._latest.pose
+
+    @property
+    def distance_m(self) -> float:
+        """Distance travelled so far (true, metres)."""
+        return self._distance_m
+
+    @property
+    def position_error_m(self) -> float:
+        """Norm of the current position error (m): how far odom is from the truth."""
+        return float(np.hypot(*self._err_xy))
+
+    @property
+    def yaw_error_rad(self) -> float:
+        return self._err_yaw

@@ -1,0 +1,254 @@
+"""The Simulation facade the episode runner uses: one PyBullet world, robot, camera, pose sensor.
+
+Time is simulated: `now_s()` = steps x physics period (240 Hz by default); nothing here reads
+the wall clock. World frame x east, y north, z up; the odom frame is the robot's start pose.
+Each Simulation owns its own physics client (DIRECT, or GUI when asked), so several can live
+in one process; `close()` disconnects it. A new episode is a new Simulation (a fresh
+resetSimulation on a fresh client), so nothing carries over between episodes.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from types import TracebackType
+from typing import Any
+
+import pybullet as p
+
+from gcvln.types import Pose2D, Pose3D, PoseStamped, RgbdFrame, Twist
+from testbench.errors import BadInputError
+from testbench.robot_model import RobotModel
+from testbench.sim.camera import CameraSettings, SimCamera
+from testbench.sim.faults import FaultSchedule
+from testbench.sim.pose_sensor import PoseSettings, SimPoseSensor
+from testbench.sim.robot import BaseMeasurement, SimBase
+from testbench.sim.world import BuiltWorld, InstanceInfo, build_world
+from testbench.world.layout import Layout
+
+log = logging.getLogger(__name__)
+
+PHYSICS_RATE_HZ = 240
+GRAVITY_M_S2 = 9.81
+
+
+@dataclass(frozen=True)
+class SensorSettings:
+    """The scenario's `sensors` block (camera and pose), in the sim's own types."""
+
+    camera: CameraSettings = field(default_factory=CameraSettings)
+    pose: PoseSettings = field(default_factory=PoseSettings)
+
+    @classmethod
+    def from_any(cls, sensors: Any) -> SensorSettings:
+        """From a scenario's pydantic `Sensors` (or anything with the same attributes), or None."""
+        if sensors is None:
+            return cls()
+        if isinstance(sensors, SensorSettings):
+            return sensors
+        cam, pose = sensors.camera, sensors.pose
+        return cls(
+            CameraSettings(
+                int(cam.width), int(cam.height), float(cam.rate_hz), bool(cam.depth_noise)
+            ),
+            PoseSettings(float(pose.drift_per_m)),
+        )
+
+
+def steps_per_period(rate_hz: float, physics_rate_hz: int, what: str) -> int:
+    """Physics steps per period of a loop rate; BadInputError unless the rate divides physics."""
+    if not (rate_hz > 0 and math.isfinite(rate_hz)):
+        raise BadInputError(f"{what} rate must be a positive number of hertz, got {rate_hz}")
+    steps = physics_rate_hz / rate_hz
+    if abs(steps - round(steps)) > 1e-9 or round(steps) < 1:
+        divisors = [d for d in range(1, physics_rate_hz + 1) if physics_rate_hz % d == 0]
+        options = ", ".join(f"{physics_rate_hz / d:g}" for d in divisors[:12])
+        raise BadInputError(
+            f"{what} rate {rate_hz:g} Hz does not divide the physics rate {physics_rate_hz} Hz; "
+            f"use one of {options}, ... Hz"
+        )
+    return round(steps)
+
+
+class Simulation:
+    """One simulated episode's world.
+
+    Loop: `send(twist)` whenever the controller decides, `step()` 240 times a simulated second.
+    The camera renders on its own schedule inside step() (every physics_rate / rate_hz steps)
+    and `read_camera()` hands out each new frame once; `read_pose()` is the T265's newest
+    sample. Faults act on their consumers here (camera, pose, base); the detector and the
+    emulated chassis query `faults` themselves.
+    """
+
+    def __init__(
+        self,
+        layout: Layout,
+        robot: RobotModel,
+        start: Pose2D,
+        sensors: SensorSettings | None = None,
+        faults: FaultSchedule | Iterable[Any] = (),
+        seed: int = 0,
+        gui: bool = False,
+        physics_rate_hz: int = PHYSICS_RATE_HZ,
+        control_rate_hz: float | None = None,
+    ) -> None:
+        self.robot_model = robot
+        self.sensors = sensors or SensorSettings()
+        self.physics_rate_hz = int(physics_rate_hz)
+        self.dt_s = 1.0 / self.physics_rate_hz
+        self.camera_period_steps = steps_per_period(
+            self.sensors.camera.rate_hz, self.physics_rate_hz, "camera"
+        )
+        self.control_period_steps = (
+            steps_per_period(control_rate_hz, self.physics_rate_hz, "control")
+            if control_rate_hz is not None
+            else None
+        )
+        self.faults = faults if isinstance(faults, FaultSchedule) else FaultSchedule(faults, seed)
+        self.seed = int(seed)
+        self._cid = p.connect(p.GUI if gui else p.DIRECT)
+        if self._cid < 0:
+            raise BadInputError("cannot open a PyBullet GUI here (no display?); run without --gui")
+        self.client_id = self._cid
+        self._gui = gui
+        try:
+            self._setup(layout, robot, start)
+        except BaseException:
+            p.disconnect(physicsClientId=self._cid)
+            raise
+
+    def _setup(self, layout: Layout, robot: RobotModel, start: Pose2D) -> None:
+        cid = self._cid
+        p.resetSimulation(physicsClientId=cid)
+        if self._gui:
+            p.configureDebugVisualizer(p.COV_ENABLE_RENDERING, 0, physicsClientId=cid)
+        p.setPhysicsEngineParameter(
+            fixedTimeStep=self.dt_s, deterministicOverlappingPairs=1, physicsClientId=cid
+        )
+        p.setGravity(0.0, 0.0, -GRAVITY_M_S2, physicsClientId=cid)
+        self.world: BuiltWorld = build_world(cid, layout)
+        self.base = SimBase(
+            cid, robot, start, self.dt_s, self.faults, floor_body=self.world.floor_body
+        )
+        self.base.obstacle_bodies = self.world.obstacle_bodies
+        self.pose_sensor = SimPoseSensor(robot.sensors.pose, self.sensors.pose, start, self.faults)
+        self.camera = SimCamera(
+            cid,
+            robot.sensors.camera,
+            self.sensors.camera,
+            self.faults,
+            world_base_pose=lambda: self.base.pose,
+            odom_base_pose=lambda: self.pose_sensor.estimate,
+            instance_lut=self.world.segmentation_to_instances,
+            before_render=self.base.sync_visuals,
+        )
+        self._step = 0
+        self._frame: RgbdFrame | None = None
+        self._frame_fresh = False
+        self.base.after_step(0.0)
+        self.pose_sensor.update(self.base.pose, self.base.twist, 0.0)
+        if self._gui:
+            p.configureDebugVisualizer(p.COV_ENABLE_RENDERING, 1, physicsClientId=cid)
+        self._closed = False
+
+    # -- time -----------------------------------------------------------------------------
+    def now_s(self) -> float:
+        """Simulated seconds since the start of the episode (the Clock port)."""
+        return self._step * self.dt_s
+
+    @property
+    def step_count(self) -> int:
+        return self._step
+
+    def is_control_step(self) -> bool:
+        """True on steps where a control_rate_hz loop should run (every step if none given)."""
+        period = self.control_period_steps or 1
+        return self._step % period == 0
+
+    # -- the loop -------------------------------------------------------------------------
+    def send(self, twist: Twist) -> None:
+        """Command the base (body frame, clamped to the robot's limits; command_latency applies)."""
+        self.base.set_command(twist, self.now_s())
+
+    def step(self) -> None:
+        """Advance one physics step: base servo and pushes, physics, collisions, pose, camera."""
+        if self._closed:
+            raise RuntimeError("this Simulation is closed")
+        self.base.before_step(self.now_s())
+        p.stepSimulation(physicsClientId=self._cid)
+        self._step += 1
+        now = self.now_s()
+        self.base.after_step(now)
+        self.pose_sensor.update(self.base.pose, self.base.twist, now)
+        if self._step % self.camera_period_steps == 0:
+            self._frame = self.camera.render(now)
+            self._frame_fresh = self._frame is not None
+
+    def run_for(self, duration_s: float) -> None:
+        """Step for duration_s of simulated time (rounded to whole steps)."""
+        for _ in range(round(duration_s * self.physics_rate_hz)):
+            self.step()
+
+    # -- sensors --------------------------------------------------------------------------
+    def read_camera(self) -> RgbdFrame | None:
+        """The frame rendered since the last call, once; None if no new frame (RgbdSource)."""
+        if not self._frame_fresh:
+            return None
+        self._frame_fresh = False
+        return self._frame
+
+    def render(self) -> RgbdFrame | None:
+        """Render a frame now, off schedule (faults still apply)."""
+        return self.camera.render(self.now_s())
+
+    def read_pose(self) -> PoseStamped | None:
+        """The pose sensor's newest sample in the odom frame (PoseSource); None when stopped."""
+        return self.pose_sensor.read()
+
+    def base_measurement(self) -> BaseMeasurement:
+        """The drive's measured twist, wheel odometry and rim distances (for base drivers)."""
+        return self.base.measurement()
+
+    # -- ground truth ---------------------------------------------------------------------
+    def true_pose(self) -> Pose2D:
+        """Ground-truth base_link pose in the world frame (for metrics, never for the agent)."""
+        return self.base.pose
+
+    def true_camera_pose(self) -> Pose3D:
+        """Ground-truth optical-frame pose in the world frame."""
+        from testbench.sim.transforms import pose3d_from_matrix
+
+        return pose3d_from_matrix(self.camera.optical_pose_world())
+
+    @property
+    def collisions(self) -> int:
+        """Contact episodes with walls, doors and objects so far."""
+        return self.base.collisions
+
+    @property
+    def instances(self) -> dict[int, InstanceInfo]:
+        """Instance id -> (id, class, label, name) for the segmentation's ids."""
+        return self.world.instances
+
+    def label_of(self, instance_id: int) -> tuple[str, str] | None:
+        """(class label, instance name) of an instance id, None for background."""
+        return self.world.label_of(instance_id)
+
+    # -- lifetime -------------------------------------------------------------------------
+    def close(self) -> None:
+        if not self._closed:
+            self._closed = True
+            p.disconnect(physicsClientId=self._cid)
+
+    def __enter__(self) -> Simulation:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
