@@ -8,12 +8,14 @@ from __future__ import annotations
 
 import difflib
 import zlib
-from typing import Annotated, Any, Literal
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 from pydantic import (
     BaseModel,
     ConfigDict,
     Field,
+    PrivateAttr,
     Strict,
     field_validator,
     model_validator,
@@ -22,6 +24,11 @@ from pydantic_core import PydanticCustomError
 
 from gcvln.config import Ablation, AgentConfig
 from testbench.world.assets import default_catalogue
+
+if TYPE_CHECKING:
+    from testbench.robot_model import RobotModel
+    from testbench.world.ground_truth import GroundTruth
+    from testbench.world.layout import Layout
 
 FORMAT = "testbench/v1"
 
@@ -343,6 +350,13 @@ class Scenario(_Strict):
     faults: list[Fault] = Field(default_factory=list)
     expect: Expect | None = None
 
+    _source_path: Path | None = PrivateAttr(None)
+
+    @property
+    def source_path(self) -> Path | None:
+        """The file it was loaded from (None when parsed from text)."""
+        return self._source_path
+
     @field_validator("instruction")
     @classmethod
     def _not_empty(cls, value: str) -> str:
@@ -361,3 +375,30 @@ class Scenario(_Strict):
         """The agent's configuration: its ablation, its params, and a seed derived from ours."""
         base = AgentConfig(ablation=self.agent.ablation, seed=self.seed_for("agent"))
         return base.with_params(self.agent.params)
+
+    def robot_model(self) -> RobotModel:
+        """The robot.yaml this scenario names (BadInputError if unknown)."""
+        from testbench.robot_model import find_robot
+
+        return find_robot(self.robot.model)
+
+    def layout(self) -> Layout:
+        """The world's geometry; BadInputError when the scenario has no world."""
+        from testbench.errors import BadInputError
+        from testbench.world.layout import build_layout
+
+        if self.world is None:
+            raise BadInputError(f"scenario '{self.name}' has no world: it cannot be simulated")
+        return build_layout(self.world)
+
+    def ground_truth(self) -> GroundTruth:
+        """The ground-truth grid of the world for this scenario's robot (cached per layout)."""
+        from testbench.world.ground_truth import ground_truth
+
+        return ground_truth(self.layout(), self.robot_model().geometry.footprint_radius_m)
+
+    def reference_waypoints(self) -> list[tuple[float, float]]:
+        """`reference_path` if given, else the geodesic shortest path from start to goal."""
+        if self.reference_path is not None:
+            return [(float(x), float(y)) for x, y in self.reference_path]
+        return self.ground_truth().shortest_path(self.robot.start.at, self.goal.at)
