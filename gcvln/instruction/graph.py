@@ -204,6 +204,8 @@ def _parse_node(where: str, value: Any) -> ObjectRef:
     if ordinal is not None and ordinal < 1:
         raise InstructionError(f"{where}: 'ordinal' must be >= 1")
     room = value.get("room", False)
+    if room is None:  # LLMs write null for "not a room"
+        room = False
     if not isinstance(room, bool):
         raise InstructionError(f"{where}: 'room' must be true or false")
     return ObjectRef(" ".join(name.strip().lower().split()), relation, ordinal, room)
