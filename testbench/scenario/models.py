@@ -147,35 +147,45 @@ class WorldObject(_Strict):
 class World(_Strict):
     """The simulated world: rooms (their walls generated), doors, extra walls, objects."""
 
-    rooms: list[Room] = Field(default_factory=list)
-    doors: list[Door] = Field(default_factory=list)
-    walls: list[Wall] = Field(default_factory=list)
-    objects: list[WorldObject] = Field(default_factory=list)
+    rooms: list[Room] = Field(default_factory=list, description="axis-aligned rooms")
+    doors: list[Door] = Field(default_factory=list, description="openings in walls")
+    walls: list[Wall] = Field(default_factory=list, description="extra wall segments")
+    objects: list[WorldObject] = Field(default_factory=list, description="placed objects")
     wall_height: Positive = Field(2.5, description="height of generated walls, m")
     floor_color: Color = Field((0.8, 0.8, 0.8), description="RGB in 0..1")
 
 
 class Start(_Strict):
+    """Where the robot starts."""
+
     at: Vec2 = Field(description="[x, y] of the robot's centre, m")
     yaw: Num = Field(0.0, description="heading, degrees CCW from +x")
 
 
 class Robot(_Strict):
+    """Which robot (a robots/*/robot.yaml) and where it starts."""
+
     model: Str = Field("hexmove_trigger_a", description="the `name` of a robots/*/robot.yaml")
     start: Start
 
 
 class Goal(_Strict):
+    """Where the instruction leads; a run succeeds when the agent stops within radius."""
+
     at: Vec2 = Field(description="[x, y], m")
     radius: Positive = Field(3.0, description="success radius, m (VLN-CE: 3.0)")
 
 
 class Limits(_Strict):
+    """Budgets that end a run (stop_reason time_limit or distance_limit)."""
+
     time_s: Positive = Field(300.0, description="simulated seconds before giving up")
     distance_m: Positive = Field(100.0, description="longest drive before giving up, m")
 
 
 class CameraSettings(_Strict):
+    """The RGB-D camera's nominal model (defaults: robot.yaml preset sim_default)."""
+
     width: Annotated[int, Strict(), Field(gt=0)] = Field(320, description="pixels")
     height: Annotated[int, Strict(), Field(gt=0)] = Field(200, description="pixels")
     rate_hz: Positive = Field(5.0, description="frames per simulated second")
@@ -185,15 +195,21 @@ class CameraSettings(_Strict):
 
 
 class PoseSettings(_Strict):
+    """The pose sensor's nominal model (default: the T265 drift in robot.yaml)."""
+
     drift_per_m: NonNegative = Field(0.01, description="nominal drift, metres per metre driven")
 
 
 class Sensors(_Strict):
+    """The sensors' nominal models; faults add degradations on top."""
+
     camera: CameraSettings = Field(default_factory=lambda: CameraSettings.model_validate({}))
     pose: PoseSettings = Field(default_factory=lambda: PoseSettings.model_validate({}))
 
 
 class Agent(_Strict):
+    """Which agent drives and how it is configured."""
+
     kind: Literal["gcvln", "reference", "landmark"] = Field(
         "gcvln",
         description="gcvln | reference (drives the reference path) | landmark (drives to the "
@@ -207,6 +223,8 @@ class Agent(_Strict):
 
 
 class _Fault(_Strict):
+    """A degradation active from start_s for duration_s."""
+
     start_s: NonNegative = Field(0.0, description="simulated time it starts, s")
     duration_s: Positive | None = Field(None, description="s; default: to the end of the run")
 
@@ -225,26 +243,36 @@ def _known_label(value: str) -> str:
 
 
 class CameraDropout(_Fault):
+    """Camera frames are lost."""
+
     type: Literal["camera_dropout"]
     probability: Probability = Field(description="chance that a frame is lost")
 
 
 class DepthNoise(_Fault):
+    """Extra depth noise, growing with z^2."""
+
     type: Literal["depth_noise"]
     sigma_at_2m: NonNegative = Field(description="extra depth noise at 2 m, m; grows with z^2")
 
 
 class OdometryDrift(_Fault):
+    """Extra pose drift."""
+
     type: Literal["odometry_drift"]
     per_m: NonNegative = Field(description="extra drift, metres per metre driven")
 
 
 class DetectorMiss(_Fault):
+    """Visible objects are not detected."""
+
     type: Literal["detector_miss"]
     probability: Probability = Field(description="chance a visible object is not detected")
 
 
 class DetectorFalsePositive(_Fault):
+    """Detections of objects that are not there."""
+
     type: Literal["detector_false_positive"]
     rate_per_frame: NonNegative = Field(description="expected false detections per frame")
     label: Str = Field(description="the label the false detections get")
@@ -253,6 +281,8 @@ class DetectorFalsePositive(_Fault):
 
 
 class DetectorConfusion(_Fault):
+    """Objects of one label are reported as another."""
+
     model_config = ConfigDict(populate_by_name=True)
 
     type: Literal["detector_confusion"]
@@ -264,25 +294,35 @@ class DetectorConfusion(_Fault):
 
 
 class CommandLatency(_Fault):
+    """Velocity commands reach the base late."""
+
     type: Literal["command_latency"]
     latency_s: NonNegative
 
 
 class Push(_Fault):
+    """A force on the robot's base (world frame)."""
+
     type: Literal["push"]
     force: Vec3 = Field(description="[x, y, z] in the world frame, N")
 
 
 class SensorStop(_Fault):
+    """A sensor goes silent; the agent holds still, and ends the run past sensor_timeout_s."""
+
     type: Literal["sensor_stop"]
     sensor: Literal["camera", "pose"]
 
 
 class BaseSilence(_Fault):
+    """The chassis stops answering (with --base can|serial)."""
+
     type: Literal["base_silence"]
 
 
 class CanFrameDrop(_Fault):
+    """Bus frames are lost (with --base can|serial)."""
+
     type: Literal["can_frame_drop"]
     probability: Probability
 
@@ -320,6 +360,8 @@ StopReason = Literal["stopped", "search_bound", "time_limit", "distance_limit", 
 
 
 class Expect(_Strict):
+    """What must hold after the run; every key given must hold."""
+
     success: Bool | None = None
     min_spl: Unit | None = None
     max_ne: NonNegative | None = Field(None, description="m")
@@ -347,8 +389,8 @@ class Scenario(_Strict):
     limits: Limits = Field(default_factory=lambda: Limits.model_validate({}))
     sensors: Sensors = Field(default_factory=Sensors)
     agent: Agent = Field(default_factory=lambda: Agent.model_validate({}))
-    faults: list[Fault] = Field(default_factory=list)
-    expect: Expect | None = None
+    faults: list[Fault] = Field(default_factory=list, description="degradations to inject")
+    expect: Expect | None = Field(None, description="what must hold after the run")
 
     _source_path: Path | None = PrivateAttr(None)
 

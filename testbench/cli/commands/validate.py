@@ -1,0 +1,38 @@
+"""`testbench validate FILE...`: check scenario files against format testbench/v1."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+NAME = "validate"
+HELP = "check scenario files (format testbench/v1); exit 2 if any is bad"
+ORDER = 30
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("files", nargs="+", metavar="FILE", help="scenario YAML files")
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        dest="overrides",
+        help="override a key before checking, e.g. goal.radius=3 (repeatable)",
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    from testbench.errors import ScenarioError
+    from testbench.scenario import load_scenario
+
+    bad = 0
+    for path in args.files:
+        try:
+            load_scenario(path, args.overrides)
+        except ScenarioError as exc:
+            bad += 1
+            print(str(exc), file=sys.stderr)
+        else:
+            print(f"{path}: ok")
+    return 2 if bad else 0
