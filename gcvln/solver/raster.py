@@ -92,7 +92,8 @@ class RasterSolver:
             out.append(best)
             taken.append(best.xy)
             alive &= _far_from(pts, best.xy, problem.exclusion_radius_m)
-        return out
+        # Refinement can lift a later round above an earlier one; pairwise L still holds.
+        return sorted(out, key=lambda s: -s.objective)
 
 
 class RandomFeasibleSolver:

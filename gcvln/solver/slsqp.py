@@ -82,7 +82,8 @@ class SlsqpSolver:
             xy = (float(cand[choice, 0]), float(cand[choice, 1]))
             out.append(WaypointSolution(xy, float(objective[choice]), float(margin[choice])))
             taken.append(xy)
-        return out
+        # A local optimum of a later round can beat an earlier round's; pairwise L still holds.
+        return sorted(out, key=lambda s: -s.objective)
 
     def _local(
         self, problem: WaypointProblem, terms: list, taken: list[XY], x0: FloatArray
