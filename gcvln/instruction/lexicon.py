@@ -816,6 +816,11 @@ ROOM_WORDS = {
     "entranceway",
     "passageway",
     "toilet room",
+    "lab",
+    "laboratory",
+    "classroom",
+    "dorm",
+    "suite",
     "lavatory",
 }
 

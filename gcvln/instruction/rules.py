@@ -83,6 +83,14 @@ _PASSAGES = {
     "gate",
     "room",
 }
+# After an ambiguous verb word ("turn", "stand"), these show it is an action, not a noun.
+_ACTION_FOLLOWERS = (
+    lx.DETERMINERS
+    | lx.FRONT_WORDS
+    | lx.BACK_WORDS
+    | {"left", "right", "there", "still", "up", "down", "around", "into", "through", "out"}
+)
+_UNIT_NOT_OBJECT = set(lx.UNIT_TO_M) - {"step", "steps"}
 _PERCEIVE_VERBS = {"see", "notice", "spot", "look"}
 _LOCATIVE_PREPS = {"at", "by", "near", "beside", "next", "before", "in", "on", "after"}
 _INTENSIFIER_NEXT = {
@@ -243,7 +251,11 @@ def split_clauses(tokens: list[str]) -> list[tuple[str, list[str]]]:
             and current[-1] not in lx.ORDINALS
             and current[-1] not in ("to", "and", "you", "will", "should", "then", "must", "or")
             and current[-1] not in _ALL_VERBS
+            and current[-1] not in lx.NUMBER_WORDS
+            and not _NUMBER.match(current[-1])
+            and t not in lx.UNIT_TO_M
             and nxt not in ("on", "off")
+            and (t not in lx.AMBIGUOUS_VERBS or nxt in _ACTION_FOLLOWERS)
         ):
             # A run-on clause ("walk forward turn left"): a second verb starts a new clause.
             flush("and")
@@ -639,7 +651,9 @@ def _noun_phrase(t: list[str], i: int) -> _Phrase:
                 or not nxt.isalpha()
             )
             if w in lx.AMBIGUOUS_VERBS:
-                if not (det_seen or words) or (nxt and follower_breaks):
+                # "the steps", "the tv stand": a noun unless an action clearly follows
+                acts = nxt in lx.DETERMINERS or nxt in lx.PREPOSITION_WORDS or nxt in _ALL_VERBS
+                if not (det_seen or words) or (words and acts):
                     break
             elif words or not det_seen or follower_breaks:
                 break
@@ -648,7 +662,7 @@ def _noun_phrase(t: list[str], i: int) -> _Phrase:
     while words and words[-1] in lx.NON_OBJECTS:
         words.pop()
     words = [w for w in words if len(w) > 1 or w.isdigit()]
-    if not words or words[-1] in lx.NON_OBJECTS or words[-1] in lx.UNIT_TO_M:
+    if not words or words[-1] in lx.NON_OBJECTS or words[-1] in _UNIT_NOT_OBJECT:
         return _Phrase(None, ordinal, count, False, False, max(j, i + 1))
     words = words[-3:]
     name = " ".join(words)
