@@ -1,0 +1,523 @@
+"""Reading a run.mcap back: the embedded scenario, the driven path, and metrics recomputed from it.
+
+Replay reads the JSON evaluation topics the recorder writes (/eval/pose, /eval/collision,
+/eval/plan, /eval/stop) plus the metadata and attachments, so it needs no protobuf; the Foxglove
+topics can be decoded too (read_topic) for inspection. Paths are in the map frame, metres.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import math
+from collections.abc import Callable, Iterator, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from gcvln.types import FloatArray, Pose2D
+from testbench.errors import BadInputError
+from testbench.runner.metrics import EpisodeMetrics, GoalDistance, episode_metrics
+from testbench.runner.recorder import (
+    EPISODE_METADATA,
+    RESULT_ATTACHMENT,
+    SCENARIO_ATTACHMENT,
+    TOPIC_EVAL_COLLISION,
+    TOPIC_EVAL_PLAN,
+    TOPIC_EVAL_POSE,
+    TOPIC_EVAL_STOP,
+    PlanSnapshot,
+    pose2d_matrix,
+)
+
+if TYPE_CHECKING:
+    from testbench.report.topdown import TopdownData
+    from testbench.scenario import Scenario
+    from testbench.world.ground_truth import GroundTruth
+    from testbench.world.layout import Layout
+
+log = logging.getLogger(__name__)
+
+AGENT_STOPS = ("stopped", "search_bound")  # the agent's own stop (method.md section 8)
+_MAGIC = b"\x89MCAP0\r\n"
+
+
+@dataclass(frozen=True)
+class PoseSample:
+    """Ground-truth pose in map at t_s; odom is the pose source's pose in odom, if recorded."""
+
+    t_s: float
+    pose: Pose2D
+    odom: Pose2D | None = None
+
+
+@dataclass(frozen=True)
+class Recording:
+    """What replay needs from one run.mcap."""
+
+    path: Path
+    scenario_name: str
+    scenario_source: str
+    scenario_file: str
+    overrides: tuple[str, ...]
+    seed: int
+    agent: str
+    poses: tuple[PoseSample, ...]
+    collision_times_s: tuple[float, ...]
+    collision_xy: tuple[tuple[float, float], ...]
+    stop_reason: str | None
+    stop_t_s: float | None
+    plans: tuple[tuple[float, PlanSnapshot], ...]
+    result: dict[str, Any] | None
+    message_counts: dict[str, int] = field(default_factory=dict)
+    schema_names: dict[str, str] = field(default_factory=dict)
+    complete: bool = True  # False when the file ended early (a crashed run)
+
+    @property
+    def path_xy(self) -> FloatArray:
+        """The driven ground-truth path (N, 2) in map, metres."""
+        return np.array([[p.pose.x, p.pose.y] for p in self.poses], dtype=float).reshape(-1, 2)
+
+    @property
+    def sim_time_s(self) -> float:
+        ends = [p.t_s for p in self.poses[-1:]] + ([self.stop_t_s] if self.stop_t_s else [])
+        return max(ends, default=0.0)
+
+    @property
+    def agent_stopped(self) -> bool:
+        return self.stop_reason in AGENT_STOPS
+
+    def final_plan(self) -> PlanSnapshot | None:
+        """The last plan snapshot, its points moved into map using map -> odom at that time."""
+        if not self.plans:
+            return None
+        t_s, plan = self.plans[-1]
+        return plan_in_map(plan, self._map_from_odom(t_s))
+
+    def _map_from_odom(self, t_s: float) -> FloatArray:
+        with_odom = [p for p in self.poses if p.odom is not None]
+        if not with_odom:
+            return np.eye(4)
+        sample = min(with_odom, key=lambda p: abs(p.t_s - t_s))
+        assert sample.odom is not None
+        return pose2d_matrix(sample.pose) @ np.linalg.inv(pose2d_matrix(sample.odom))
+
+
+def plan_in_map(plan: PlanSnapshot, map_from_odom: FloatArray) -> PlanSnapshot:
+    """A plan given in odom expressed in map (a plan already in map is returned as is)."""
+    if plan.frame_id == "map":
+        return plan
+    m = map_from_odom
+
+    def tf(xy: tuple[float, float]) -> tuple[float, float]:
+        p = m @ np.array([xy[0], xy[1], 0.0, 1.0])
+        return (float(p[0]), float(p[1]))
+
+    from dataclasses import replace
+
+    return PlanSnapshot(
+        waypoints=tuple(replace(w, xy=tf(w.xy)) for w in plan.waypoints),
+        backtracks=tuple(
+            replace(b, from_xy=tf(b.from_xy), to_xy=tf(b.to_xy)) for b in plan.backtracks
+        ),
+        regions=tuple(
+            replace(r, polygon_xy=tuple(tf(p) for p in r.polygon_xy)) for r in plan.regions
+        ),
+        frame_id="map",
+    )
+
+
+# ---------------------------------------------------------------------------------------------
+# reading
+
+
+def _check_file(path: Path) -> None:
+    if not path.exists():
+        raise BadInputError(f"{path}: no such file")
+    if not path.is_file():
+        raise BadInputError(f"{path}: not a file")
+    with path.open("rb") as handle:
+        if handle.read(len(_MAGIC)) != _MAGIC:
+            raise BadInputError(f"{path}: not an MCAP file")
+
+
+def read_recording(path: Path | str) -> Recording:
+    """Read a run.mcap written by EpisodeRecorder. Raises BadInputError for a missing file, a
+    file that is not MCAP, or a recording without the embedded scenario. A file cut short (the
+    process died) is read up to where it ends, with complete=False."""
+    from mcap.exceptions import McapError
+    from mcap.records import Attachment, Channel, Message, Metadata, Schema
+    from mcap.stream_reader import StreamReader
+
+    path = Path(path)
+    _check_file(path)
+    schemas: dict[int, str] = {}
+    channels: dict[int, tuple[str, int]] = {}
+    counts: dict[str, int] = {}
+    metadata: dict[str, dict[str, str]] = {}
+    attachments: dict[str, bytes] = {}
+    poses: list[PoseSample] = []
+    collisions: list[float] = []
+    collision_xy: list[tuple[float, float]] = []
+    plans: list[tuple[float, PlanSnapshot]] = []
+    stop: tuple[float, str] | None = None
+    complete = True
+    with path.open("rb") as handle:
+        try:
+            for record in StreamReader(handle).records:
+                if isinstance(record, Message):
+                    topic = channels.get(record.channel_id, ("?", 0))[0]
+                    counts[topic] = counts.get(topic, 0) + 1
+                    if topic == TOPIC_EVAL_POSE:
+                        poses.append(_pose_sample(json.loads(record.data)))
+                    elif topic == TOPIC_EVAL_COLLISION:
+                        body = json.loads(record.data)
+                        collisions.append(float(body["t_s"]))
+                        if "x" in body and "y" in body:
+                            collision_xy.append((float(body["x"]), float(body["y"])))
+                    elif topic == TOPIC_EVAL_PLAN:
+                        body = json.loads(record.data)
+                        plans.append((float(body["t_s"]), PlanSnapshot.from_json_dict(body)))
+                    elif topic == TOPIC_EVAL_STOP:
+                        body = json.loads(record.data)
+                        stop = (float(body["t_s"]), str(body["reason"]))
+                elif isinstance(record, Channel):
+                    channels[record.id] = (record.topic, record.schema_id)
+                elif isinstance(record, Schema):
+                    schemas[record.id] = record.name
+                elif isinstance(record, Metadata):
+                    metadata[record.name] = dict(record.metadata)
+                elif isinstance(record, Attachment):
+                    attachments[record.name] = bytes(record.data)
+        except (McapError, EOFError, ValueError, KeyError) as exc:
+            # A run that died leaves no summary or footer; what was written is still usable.
+            complete = False
+            log.warning("%s ends early (%s): reading what is there", path, exc)
+    episode = metadata.get(EPISODE_METADATA)
+    if episode is None or SCENARIO_ATTACHMENT not in attachments:
+        raise BadInputError(
+            f"{path}: an MCAP file without the embedded scenario (not written by testbench run)"
+        )
+    result = None
+    if RESULT_ATTACHMENT in attachments:
+        result = json.loads(attachments[RESULT_ATTACHMENT].decode("utf-8"))
+    poses.sort(key=lambda p: p.t_s)
+    return Recording(
+        path=path,
+        scenario_name=episode.get("scenario", ""),
+        scenario_source=attachments[SCENARIO_ATTACHMENT].decode("utf-8"),
+        scenario_file=episode.get("scenario_file", ""),
+        overrides=tuple(json.loads(episode.get("overrides", "[]"))),
+        seed=int(episode.get("seed", "0")),
+        agent=episode.get("agent", ""),
+        poses=tuple(poses),
+        collision_times_s=tuple(collisions),
+        collision_xy=tuple(collision_xy),
+        stop_reason=stop[1] if stop else None,
+        stop_t_s=stop[0] if stop else None,
+        plans=tuple(plans),
+        result=result,
+        message_counts=counts,
+        schema_names={topic: schemas.get(schema_id, "") for topic, schema_id in channels.values()},
+        complete=complete,
+    )
+
+
+def _pose_sample(body: Mapping[str, Any]) -> PoseSample:
+    odom = body.get("odom")
+    return PoseSample(
+        float(body["t_s"]),
+        Pose2D(float(body["x"]), float(body["y"]), float(body["yaw_rad"])),
+        None if odom is None else Pose2D(float(odom[0]), float(odom[1]), float(odom[2])),
+    )
+
+
+def read_topic(path: Path | str, topic: str) -> Iterator[tuple[float, Any]]:
+    """(t_s, message) of one topic in log-time order: protobuf topics decoded into protobuf
+    messages (needs the `protobuf` package), JSON topics into dicts."""
+    from mcap.reader import make_reader
+
+    path = Path(path)
+    _check_file(path)
+    classes: dict[int, Callable[[bytes], Any]] = {}
+    with path.open("rb") as handle:
+        reader = make_reader(handle)
+        for schema, channel, message in reader.iter_messages(topics=[topic], log_time_order=True):
+            if channel.message_encoding == "json":
+                yield message.log_time / 1e9, json.loads(message.data)
+                continue
+            if schema is None or schema.encoding != "protobuf":
+                yield message.log_time / 1e9, bytes(message.data)
+                continue
+            if schema.id not in classes:
+                classes[schema.id] = _protobuf_parser(schema.name, schema.data)
+            yield message.log_time / 1e9, classes[schema.id](message.data)
+
+
+def _protobuf_parser(name: str, descriptor_set: bytes) -> Callable[[bytes], Any]:
+    from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
+
+    files = descriptor_pb2.FileDescriptorSet.FromString(descriptor_set)
+    pool = descriptor_pool.DescriptorPool()
+    for proto in files.file:
+        pool.Add(proto)
+    cls = message_factory.GetMessageClass(pool.FindMessageTypeByName(name))
+    return cls.FromString
+
+
+# ---------------------------------------------------------------------------------------------
+# ground truth and metrics
+
+
+@dataclass(frozen=True)
+class EpisodeTruth:
+    """What the metrics compare against, in map, metres: the geodesic distance to the goal, the
+    reference path and the geodesic shortest path length; layout for the picture."""
+
+    goal_distance: GoalDistance
+    reference_xy: FloatArray
+    shortest_path_m: float
+    success_radius_m: float
+    goal_xy: tuple[float, float]
+    start: Pose2D
+    scenario_name: str = ""
+    layout: Layout | None = None
+    instruction: str = ""
+    robot_radius_m: float = 0.37
+
+
+def recompute_metrics(recording: Recording, truth: EpisodeTruth) -> EpisodeMetrics:
+    """The episode's metrics from the recorded ground-truth path, stop and collisions."""
+    if not recording.poses:
+        raise BadInputError(f"{recording.path}: the recording has no /eval/pose samples")
+    return episode_metrics(
+        recording.path_xy,
+        truth.reference_xy,
+        truth.goal_distance,
+        truth.shortest_path_m,
+        truth.success_radius_m,
+        recording.agent_stopped,
+        len(recording.collision_times_s),
+    )
+
+
+def goal_distance_function(truth_grid: GroundTruth, goal_xy: tuple[float, float]) -> GoalDistance:
+    """Points (N, 2) -> geodesic distance (m) to goal_xy on the ground-truth grid.
+
+    A point inside the inflated obstacles (the robot brushing a wall) is measured from the
+    nearest free cell, plus the straight step to it; outside the grid or unreachable: inf.
+    """
+    from scipy import ndimage
+
+    field_m = truth_grid.distance_field(goal_xy)
+    frame = truth_grid.frame
+    goal_cell = truth_grid.snap(goal_xy)
+    assert goal_cell is not None  # distance_field raised otherwise
+    gc = frame.to_xy(np.array(goal_cell))
+    goal_offset_m = math.hypot(gc[0] - goal_xy[0], gc[1] - goal_xy[1])
+    _, (near_r, near_c) = ndimage.distance_transform_edt(truth_grid.blocked, return_indices=True)
+
+    def distance(points_xy: FloatArray) -> FloatArray:
+        p = np.asarray(points_xy, dtype=float).reshape(-1, 2)
+        cells = frame.to_cell(p)
+        inside = frame.inside(cells)
+        out = np.full(len(p), np.inf)
+        r, c = cells[inside, 0], cells[inside, 1]
+        fr, fc = near_r[r, c], near_c[r, c]
+        centres = frame.to_xy(np.stack([fr, fc], axis=-1))
+        out[inside] = field_m[fr, fc] + np.linalg.norm(p[inside] - centres, axis=1) + goal_offset_m
+        return out
+
+    return distance
+
+
+def episode_truth(scenario: Scenario) -> EpisodeTruth:
+    """The ground truth a scenario's episode is measured against (method.md section 8): the
+    5 cm grid inflated by the robot's footprint, the geodesic distance to the goal, the
+    geodesic shortest path length from the start, and the scenario's reference path (default:
+    the geodesic shortest path)."""
+    from testbench.robot_model import find_robot
+    from testbench.world.ground_truth import ground_truth
+    from testbench.world.layout import build_layout
+
+    if scenario.world is None:
+        raise BadInputError(
+            f"scenario '{scenario.name}' has no world: there is no ground truth to measure against"
+        )
+    layout = build_layout(scenario.world)
+    robot = find_robot(scenario.robot.model)
+    grid = ground_truth(layout, robot.geometry.footprint_radius_m)
+    start_xy = (float(scenario.robot.start.at[0]), float(scenario.robot.start.at[1]))
+    goal_xy = (float(scenario.goal.at[0]), float(scenario.goal.at[1]))
+    if scenario.reference_path is not None:
+        reference = np.array([[float(p[0]), float(p[1])] for p in scenario.reference_path])
+    else:
+        reference = np.array(grid.shortest_path(start_xy, goal_xy), dtype=float).reshape(-1, 2)
+    if len(reference) == 0:
+        raise BadInputError(
+            f"scenario '{scenario.name}': the goal cannot be reached from the start"
+        )
+    return EpisodeTruth(
+        goal_distance=goal_distance_function(grid, goal_xy),
+        reference_xy=reference,
+        shortest_path_m=grid.geodesic_distance(start_xy, goal_xy),
+        success_radius_m=float(scenario.goal.radius),
+        goal_xy=goal_xy,
+        start=Pose2D(start_xy[0], start_xy[1], math.radians(float(scenario.robot.start.yaw))),
+        scenario_name=scenario.name,
+        layout=layout,
+        instruction=" ".join(scenario.instruction.split()),
+        robot_radius_m=robot.geometry.footprint_radius_m,
+    )
+
+
+def truth_from_recording(recording: Recording) -> EpisodeTruth:
+    """Re-load the embedded scenario (with its --set overrides) and rebuild the ground truth."""
+    from testbench.scenario import parse_scenario
+
+    name = recording.scenario_file or f"{recording.scenario_name or 'scenario'}.yaml"
+    scenario = parse_scenario(
+        recording.scenario_source, f"{recording.path}:{name}", list(recording.overrides)
+    )
+    return episode_truth(scenario)
+
+
+def replay_result(
+    recording: Recording, truth: EpisodeTruth, metrics: EpisodeMetrics
+) -> dict[str, Any]:
+    """result.json for the replay: the recorded result (if any) with the metric fields
+    recomputed, or one built from the recording alone."""
+    out: dict[str, Any] = dict(recording.result or {})
+    out.setdefault("scenario", recording.scenario_name)
+    out.setdefault("seed", recording.seed)
+    out.setdefault("agent", recording.agent)
+    out.setdefault("sim_time_s", recording.sim_time_s)
+    final = recording.path_xy[-1]
+    out.update(
+        success=metrics.success,
+        ne=_finite(metrics.ne),
+        osr=metrics.osr,
+        spl=metrics.spl,
+        ndtw=metrics.ndtw,
+        sdtw=metrics.sdtw,
+        path_length=metrics.path_length,
+        collisions=metrics.collisions,
+        stop_reason=recording.stop_reason or "unknown",
+        shortest_path_m=truth.shortest_path_m,
+        goal_radius_m=truth.success_radius_m,
+        final_xy=[float(final[0]), float(final[1])],
+        replayed_from=str(recording.path),
+        recording_complete=recording.complete,
+    )
+    return out
+
+
+def metrics_differences(recorded: Mapping[str, Any], replayed: Mapping[str, Any]) -> list[str]:
+    """The metric keys whose recorded and replayed values differ (floats to 1e-9)."""
+    keys = ("success", "ne", "osr", "spl", "ndtw", "sdtw", "path_length", "collisions")
+    out = []
+    for key in keys:
+        if key not in recorded:
+            continue
+        a, b = recorded[key], replayed.get(key)
+        if isinstance(a, float) or isinstance(b, float):
+            if a is None or b is None:
+                if a is not b:
+                    out.append(key)
+            elif not math.isclose(float(a), float(b), rel_tol=1e-9, abs_tol=1e-9):
+                out.append(key)
+        elif a != b:
+            out.append(key)
+    return out
+
+
+def _finite(value: float) -> float | None:
+    return value if math.isfinite(value) else None
+
+
+# ---------------------------------------------------------------------------------------------
+# the whole replay
+
+
+@dataclass(frozen=True)
+class ReplayOutput:
+    """What `replay` computed and wrote."""
+
+    recording: Recording
+    truth: EpisodeTruth
+    metrics: EpisodeMetrics
+    result: dict[str, Any]
+    result_path: Path
+    topdown_path: Path
+    differences: tuple[str, ...]  # metric keys that differ from the recorded result
+
+
+def topdown_data(recording: Recording, truth: EpisodeTruth, metrics: EpisodeMetrics) -> TopdownData:
+    """The picture's content for a recorded episode."""
+    from testbench.report.topdown import Outcome, TopdownData
+
+    return TopdownData(
+        scenario=recording.scenario_name or truth.scenario_name,
+        agent=recording.agent,
+        layout=truth.layout,
+        start=truth.start,
+        goal_xy=truth.goal_xy,
+        goal_radius_m=truth.success_radius_m,
+        reference_xy=truth.reference_xy,
+        path_xy=recording.path_xy,
+        plan=recording.final_plan(),
+        collisions_xy=recording.collision_xy,
+        outcome=Outcome(
+            success=metrics.success,
+            ne=_finite(metrics.ne),
+            spl=metrics.spl,
+            stop_reason=recording.stop_reason or "unknown",
+            osr=metrics.osr,
+            ndtw=metrics.ndtw,
+            path_length=metrics.path_length,
+            collisions=metrics.collisions,
+        ),
+        instruction=truth.instruction,
+        robot_radius_m=truth.robot_radius_m,
+    )
+
+
+def replay(
+    path: Path | str,
+    out_dir: Path | str | None = None,
+    *,
+    truth: EpisodeTruth | None = None,
+) -> ReplayOutput:
+    """Recompute an episode's metrics from its recording and redraw its picture.
+
+    Writes OUT/result.json and OUT/topdown.png; OUT defaults to the recording's folder.
+    `truth` replaces the ground truth rebuilt from the embedded scenario (for tests).
+    """
+    from testbench.report.topdown import draw_topdown
+
+    recording = read_recording(path)
+    truth = truth if truth is not None else truth_from_recording(recording)
+    metrics = recompute_metrics(recording, truth)
+    result = replay_result(recording, truth, metrics)
+    out = Path(out_dir) if out_dir is not None else recording.path.parent
+    out.mkdir(parents=True, exist_ok=True)
+    result_path = out / "result.json"
+    result_path.write_text(
+        json.dumps({k: _json_value(v) for k, v in result.items()}, indent=2, sort_keys=True) + "\n"
+    )
+    topdown_path = draw_topdown(topdown_data(recording, truth, metrics), out / "topdown.png")
+    differences = metrics_differences(recording.result or {}, result)
+    if differences:
+        log.warning("replayed metrics differ from the recorded result: %s", ", ".join(differences))
+    return ReplayOutput(
+        recording, truth, metrics, result, result_path, topdown_path, tuple(differences)
+    )
+
+
+def _json_value(value: Any) -> Any:
+    """JSON has no inf/nan: such a float is written as null (as result.json does)."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
