@@ -32,6 +32,7 @@ CELL_M = 0.05
 XY = tuple[float, float]
 BoolGrid = npt.NDArray[np.bool_]
 FloatGrid = npt.NDArray[np.float64]
+_REFINE_WINDOW = 30  # cells
 _NEIGHBOURS = tuple((dr, dc) for dr in (-1, 0, 1) for dc in (-1, 0, 1) if (dr, dc) != (0, 0))
 
 
@@ -156,7 +157,7 @@ def _cached_ground_truth(layout: Layout, radius_m: float, cell_m: float) -> Grou
         _fill_polygon(occupied, frame, polygon, grow_m=cell_m / 2)
     if occupied.any():
         clearance = ndimage.distance_transform_edt(~occupied) * cell_m
-        blocked = clearance < radius_m
+        blocked = clearance < radius_m - cell_m / 4
     else:
         blocked = occupied.copy()
     blocked[0, :] = blocked[-1, :] = True
@@ -272,19 +273,50 @@ def _visible(blocked: BoolGrid, a: tuple[int, int], b: tuple[int, int]) -> bool:
 
 
 def _pull_string(blocked: BoolGrid, cells: list[tuple[int, int]]) -> list[tuple[int, int]]:
-    """Keep only the cells where the path must turn: each kept cell sees the next one."""
-    out = [cells[0]]
+    """Keep only the cells where the path must turn: each kept cell sees the next one.
+
+    A greedy pass keeps the farthest cell seen from the last kept one; a refinement pass then
+    moves each turn to the cell of the original path (between its neighbours) that gives the
+    shortest polyline, or drops it when its neighbours see each other.
+    """
+    kept = [0]
     i = 0
     while i < len(cells) - 1:
         j = i + 1
-        # Farthest cell seen from cells[i]; scanning all of them keeps paths taut around corners.
         for k in range(len(cells) - 1, i, -1):
             if _visible(blocked, cells[i], cells[k]):
                 j = k
                 break
-        out.append(cells[j])
+        kept.append(j)
         i = j
-    return out
+    for _ in range(3):
+        changed = False
+        n = 1
+        while n < len(kept) - 1:
+            a, b = cells[kept[n - 1]], cells[kept[n + 1]]
+            if _visible(blocked, a, b):
+                del kept[n]
+                changed = True
+                continue
+            best_j, best_len = kept[n], _dist(a, cells[kept[n]]) + _dist(cells[kept[n]], b)
+            # Turns move only locally: a window around the current one keeps this pass cheap.
+            lo_j = max(kept[n - 1] + 1, kept[n] - _REFINE_WINDOW)
+            for j in range(lo_j, min(kept[n + 1], kept[n] + _REFINE_WINDOW + 1)):
+                length = _dist(a, cells[j]) + _dist(cells[j], b)
+                if length < best_len - 1e-9 and _visible(blocked, a, cells[j]):
+                    if _visible(blocked, cells[j], b):
+                        best_j, best_len = j, length
+            if best_j != kept[n]:
+                kept[n] = best_j
+                changed = True
+            n += 1
+        if not changed:
+            break
+    return [cells[k] for k in kept]
+
+
+def _dist(a: tuple[int, int], b: tuple[int, int]) -> float:
+    return math.hypot(a[0] - b[0], a[1] - b[1])
 
 
 def _fmt(p: Sequence[float]) -> str:
