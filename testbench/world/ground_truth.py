@@ -303,9 +303,12 @@ def _pull_string(blocked: BoolGrid, cells: list[tuple[int, int]]) -> list[tuple[
             lo_j = max(kept[n - 1] + 1, kept[n] - _REFINE_WINDOW)
             for j in range(lo_j, min(kept[n + 1], kept[n] + _REFINE_WINDOW + 1)):
                 length = _dist(a, cells[j]) + _dist(cells[j], b)
-                if length < best_len - 1e-9 and _visible(blocked, a, cells[j]):
-                    if _visible(blocked, cells[j], b):
-                        best_j, best_len = j, length
+                if (
+                    length < best_len - 1e-9
+                    and _visible(blocked, a, cells[j])
+                    and _visible(blocked, cells[j], b)
+                ):
+                    best_j, best_len = j, length
             if best_j != kept[n]:
                 kept[n] = best_j
                 changed = True

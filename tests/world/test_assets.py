@@ -6,7 +6,31 @@ import pytest
 
 from testbench.world.assets import Shape, default_catalogue
 
-FORMAT_PAGE_CLASSES = ["door", "chair", "armchair", "table", "desk", "sofa", "bed", "cabinet", "bookshelf", "refrigerator", "counter", "sink", "toilet", "bathtub", "tv", "plant", "lamp", "trash_can", "fireplace", "piano", "rug", "picture", "staircase"]
+FORMAT_PAGE_CLASSES = [
+    "door",
+    "chair",
+    "armchair",
+    "table",
+    "desk",
+    "sofa",
+    "bed",
+    "cabinet",
+    "bookshelf",
+    "refrigerator",
+    "counter",
+    "sink",
+    "toilet",
+    "bathtub",
+    "tv",
+    "plant",
+    "lamp",
+    "trash_can",
+    "fireplace",
+    "piano",
+    "rug",
+    "picture",
+    "staircase",
+]
 
 
 def test_every_class_of_the_format_page_is_in_the_catalogue() -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from typing import Any
@@ -118,7 +119,7 @@ def test_reference_path_is_collision_free_and_geodesic() -> None:
     path = reference_path(layout, a, b, R)
     assert path[0] == a and path[-1] == b and len(path) >= 3
     gt = ground_truth(layout, R)
-    for p, q in zip(path, path[1:], strict=False):
+    for p, q in itertools.pairwise(path):
         for t in np.linspace(0.0, 1.0, 50):
             x, y = p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])
             assert layout.clearance_m((x, y))[0] > R - gt.frame.cell_m

@@ -127,7 +127,7 @@ def test_door_wider_than_its_wall_is_an_error() -> None:
 def test_objects_are_named_by_id_or_class_and_order() -> None:
     layout = layout_of(HALL)
     assert [o.name for o in layout.objects] == ["sofa_1", "chair_left", "chair_2", "table_1"]
-    assert [o.name for o in layout.all_objects][0] == "door_1"
+    assert layout.all_objects[0].name == "door_1"
     table = layout.object_named("table_1")
     xs = [p[0] for p in table.footprint]
     ys = [p[1] for p in table.footprint]
