@@ -194,7 +194,9 @@ def read_recording(path: Path | str) -> Recording:
         except (McapError, EOFError, ValueError, KeyError) as exc:
             # A run that died leaves no summary or footer; what was written is still usable.
             complete = False
-            log.warning("%s ends early (%s): reading what is there", path, exc)
+            log.warning(
+                "%s ends early (%s %s): reading what is there", path, type(exc).__name__, exc
+            )
     episode = metadata.get(EPISODE_METADATA)
     if episode is None or SCENARIO_ATTACHMENT not in attachments:
         raise BadInputError(

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -60,37 +61,48 @@ def route_xy(t_s: float, duration_s: float) -> tuple[float, float]:
     return x, y
 
 
-def synthetic_image(rng: np.random.Generator, t_s: float) -> npt.NDArray[np.uint8]:
-    """A shaded floor, walls and a few boxes with mild sensor noise (what a renderer gives)."""
+@functools.lru_cache(maxsize=1)
+def _base_image() -> npt.NDArray[np.int16]:
     h, w = CAMERA.height, CAMERA.width
     yy, xx = np.mgrid[0:h, 0:w].astype(np.float32)
-    img = np.empty((h, w, 3), np.float32)
     horizon = h * 0.45
-    wall = np.clip(200 - 0.2 * np.abs(xx - w / 2) + 10 * np.sin(xx / 23 + t_s), 0, 255)
+    wall = np.clip(200 - 0.2 * np.abs(xx - w / 2) + 10 * np.sin(xx / 23), 0, 255)
     floor = np.clip(120 + 0.6 * (yy - horizon), 0, 255)
     base = np.where(yy < horizon, wall, floor)
-    img[..., 0] = base
-    img[..., 1] = base * 0.95
-    img[..., 2] = base * 0.9
+    img = np.stack([base, base * 0.95, base * 0.9], axis=-1)
     for k in range(3):
-        cx = int((60 + 90 * k + 25 * t_s) % w)
-        img[int(horizon) - 20 : int(horizon) + 30, max(cx - 20, 0) : cx + 20] = (
+        cx = 60 + 90 * k
+        img[int(horizon) - 20 : int(horizon) + 30, cx - 20 : cx + 20] = (
             70 + 60 * k,
             40 + 30 * k,
             160 - 40 * k,
         )
-    img += rng.normal(0.0, 2.0, img.shape).astype(np.float32)
-    return np.clip(img, 0, 255).astype(np.uint8)
+    return img.astype(np.int16)
 
 
-def synthetic_depth(rng: np.random.Generator) -> npt.NDArray[np.float32]:
-    """A floor plane below the horizon, a wall at 4 m above, with stereo-like z^2 noise."""
+def synthetic_image(rng: np.random.Generator, t_s: float) -> npt.NDArray[np.uint8]:
+    """A shaded floor, walls and boxes panning with time, with fresh sensor noise per frame
+    (what a renderer gives; fresh noise keeps the compressed size honest)."""
+    shifted = np.roll(_base_image(), int(25 * t_s), axis=1)
+    noise = rng.integers(-3, 4, shifted.shape, dtype=np.int16)
+    return np.clip(shifted + noise, 0, 255).astype(np.uint8)
+
+
+@functools.lru_cache(maxsize=1)
+def _base_depth() -> npt.NDArray[np.float32]:
     h, w = CAMERA.height, CAMERA.width
     v = np.arange(h, dtype=np.float32)[:, None] - CAMERA.cy + 0.5
     floor = np.where(v > 1, CAMERA_HEIGHT_M * CAMERA.fy / np.maximum(v, 1), 0)
     depth = np.where(floor > 0, np.minimum(floor, 4.0), 4.0) * np.ones((1, w), np.float32)
-    depth = depth + rng.normal(0.0, 1.0, depth.shape) * 0.004 * depth**2
     return depth.astype(np.float32)
+
+
+def synthetic_depth(rng: np.random.Generator) -> npt.NDArray[np.float32]:
+    """A floor plane below the horizon, a wall at 4 m above, with stereo-like z^2 noise
+    (sigma 1.6 cm at 2 m, the nominal Gemini 336L model)."""
+    depth = _base_depth()
+    noise = rng.standard_normal(depth.shape, dtype=np.float32)
+    return depth + noise * np.float32(0.004) * depth * depth
 
 
 def camera_pose(odom: Pose2D) -> Pose3D:

@@ -1,0 +1,67 @@
+"""`testbench replay RUN.mcap [--out DIR]`: recompute an episode's metrics and redraw its picture."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+NAME = "replay"
+HELP = "recompute the metrics and redraw the top-down picture from a run.mcap recording"
+ORDER = 40
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "recording", metavar="RUN.mcap", type=Path, help="a recording of testbench run"
+    )
+    parser.add_argument(
+        "--out",
+        metavar="DIR",
+        type=Path,
+        default=None,
+        help="where to write result.json and topdown.png (default: the recording's folder)",
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    from testbench.runner.replay import replay
+
+    output = replay(args.recording, args.out)
+    result = output.result
+    recorded = output.recording.result or {}
+    rows = [
+        ("scenario", result.get("scenario")),
+        ("seed", result.get("seed")),
+        ("agent", result.get("agent")),
+        ("stop_reason", result.get("stop_reason")),
+        ("success", result.get("success")),
+        ("ne", result.get("ne")),
+        ("osr", result.get("osr")),
+        ("spl", result.get("spl")),
+        ("ndtw", result.get("ndtw")),
+        ("sdtw", result.get("sdtw")),
+        ("path_length", result.get("path_length")),
+        ("collisions", result.get("collisions")),
+        ("sim_time_s", result.get("sim_time_s")),
+    ]
+    width = max(len(k) for k, _ in rows)
+    print(f"{'metric':<{width}}  {'replayed':>10}  {'recorded':>10}")
+    for key, value in rows:
+        print(f"{key:<{width}}  {_show(value):>10}  {_show(recorded.get(key, '')):>10}")
+    if not output.recording.complete:
+        print("note: the recording ends early (the run did not finish writing it)")
+    if output.differences:
+        print("differs from the recorded result: " + ", ".join(output.differences))
+    print(f"wrote {output.result_path} and {output.topdown_path}")
+    return 0
+
+
+def _show(value: object) -> str:
+    if value is None:
+        return "-"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        return f"{value:.3f}" if math.isfinite(value) else "inf"
+    return str(value)
