@@ -50,7 +50,9 @@ class AgentConfig:
     exclusion_radius_m: float = 1.0
     max_solutions: int = 3
     r_max_m: float = 6.0
-    solver: str = "slsqp"  # slsqp | raster
+    # raster | slsqp. Raster is the default: SLSQP misses the 5 ms median target by far
+    # (testbench bench --only solver).
+    solver: str = "raster"
     solver_seeds: int = 12
     solver_grid_m: float = 0.05
 

@@ -3,7 +3,10 @@
 Every term is a scalar function of a candidate point v in the map frame (metres): >= 0 means
 satisfied. `evaluate` takes points of shape (N, 2) and returns (N,); `gradient` takes one
 point (2,) and returns d term / d v (2,), for the continuous solver; `bounds` is an axis-aligned
-box (x_min, x_max, y_min, y_max) that contains the whole satisfied set, or None if unbounded.
+box (x_min, x_max, y_min, y_max) that contains the whole satisfied set, or None if unbounded;
+`slack(points, radius_m)` bounds how much the term can grow within radius_m of each point (a
+point whose value + slack < 0 has no satisfied point within radius_m: the raster solver's
+exact screening).
 """
 
 from __future__ import annotations
@@ -34,6 +37,8 @@ class Term(Protocol):
     def gradient(self, point: npt.ArrayLike) -> FloatArray: ...
 
     def bounds(self) -> Box | None: ...
+
+    def slack(self, points: npt.ArrayLike, radius_m: float) -> FloatArray: ...
 
 
 def _offsets(points: npt.ArrayLike, centre: tuple[float, float]) -> tuple[FloatArray, FloatArray]:
@@ -72,6 +77,11 @@ class AngleTerm:
     def bounds(self) -> Box | None:
         return None
 
+    def slack(self, points: npt.ArrayLike, radius_m: float) -> FloatArray:
+        # |gradient| <= |cos dphi - 1| + 1 everywhere.
+        n = np.asarray(points).reshape(-1, 2).shape[0]
+        return np.full(n, (2.0 - math.cos(self.dphi_rad)) * radius_m)
+
     @property
     def effective_half_angle_rad(self) -> float:
         """Half-angle of the satisfied cone: arccos(1 - cos dphi), clipped to [0, pi]."""
@@ -105,6 +115,12 @@ class DistanceTerm:
         cx, cy = self.centre
         return (cx - reach, cx + reach, cy - reach, cy + reach)
 
+    def slack(self, points: npt.ArrayLike, radius_m: float) -> FloatArray:
+        # r moves by at most radius_m, so (r - d)^2 shrinks by at most 2|r - d| h + h^2.
+        dx, dy = _offsets(points, self.centre)
+        gap = np.abs(np.hypot(dx, dy) - self.d_m)
+        return np.asarray(2.0 * gap * radius_m + radius_m**2, dtype=float)
+
 
 @dataclass(frozen=True)
 class UpperDistanceTerm:
@@ -129,6 +145,9 @@ class UpperDistanceTerm:
         cx, cy = self.centre
         return (cx - self.limit_m, cx + self.limit_m, cy - self.limit_m, cy + self.limit_m)
 
+    def slack(self, points: npt.ArrayLike, radius_m: float) -> FloatArray:
+        return np.full(np.asarray(points).reshape(-1, 2).shape[0], radius_m)
+
 
 @dataclass(frozen=True)
 class HalfPlaneTerm:
@@ -147,3 +166,6 @@ class HalfPlaneTerm:
 
     def bounds(self) -> Box | None:
         return None
+
+    def slack(self, points: npt.ArrayLike, radius_m: float) -> FloatArray:
+        return np.full(np.asarray(points).reshape(-1, 2).shape[0], radius_m)

@@ -94,6 +94,17 @@ class WaypointProblem:
         margin[np.isinf(margin)] = 0.0
         return p, total, margin
 
+    def may_contain(self, points: npt.ArrayLike, radius_m: float) -> npt.NDArray[np.bool_]:
+        """False where no point within radius_m can satisfy the constraints and r_max (an
+        exact screen from the terms' slack bounds; reachability and exclusion not used)."""
+        p = np.asarray(points, dtype=float).reshape(-1, 2)
+        dx, dy = p[:, 0] - self.origin_xy[0], p[:, 1] - self.origin_xy[1]
+        ok = np.hypot(dx, dy) <= self.r_max_m + radius_m
+        for c in self.constraints:
+            for term in c.terms:
+                ok &= term.evaluate(p) + term.slack(p, radius_m) >= 0.0
+        return ok
+
     def objective(self, points: npt.ArrayLike) -> FloatArray:
         return self.score(points)[0]
 

@@ -5,8 +5,10 @@ cut to r_max and to the constraints' bounding boxes. Coarse to fine: the lattice
 `coarse_factor * grid_m` is scored first; each of the k rounds takes its best admissible
 point (at least L from the solutions already taken) and refines it on the fine lattice in a
 window of +-`coarse_factor` fine cells. When the coarse lattice holds no admissible point
-(a feasible region thinner than its spacing), the whole fine lattice is scored instead, so
-"infeasible" is always decided at the fine resolution. coarse_factor=1 is the exhaustive
+(a feasible region thinner than its spacing, or one that reachability cuts away), the fine
+lattice is scored around the coarse points that an exact slack bound cannot rule out, so
+"infeasible" is always decided at the fine resolution, and cheaply when the constraints
+themselves have no common point. coarse_factor=1 is the exhaustive
 search (P1 exact on the fine lattice). `RandomFeasibleSolver` (random_solver ablation) draws
 uniformly among the fine lattice's admissible points.
 """
@@ -14,6 +16,7 @@ uniformly among the fine lattice's admissible points.
 from __future__ import annotations
 
 import numpy as np
+from scipy import ndimage
 
 from gcvln.graph.library import XY
 from gcvln.solver.problem import WaypointProblem, WaypointSolution
@@ -62,7 +65,36 @@ class RasterSolver:
             coarse = _feasible(problem, problem.lattice(problem.grid_m * self.coarse_factor), [])
             if coarse[0].shape[0]:
                 return self._refine(problem, coarse)
+            return self._exhaustive(problem, _feasible(problem, self._screened(problem), []))
         return self._exhaustive(problem, _feasible(problem, problem.lattice(problem.grid_m), []))
+
+    def _screened(self, problem: WaypointProblem) -> FloatArray:
+        """Fine lattice points within one coarse spacing of a coarse point that the exact
+        slack screen keeps (coarse points are the fine ones whose indices divide by the
+        factor, so every fine point has one within a coarse spacing, Chebyshev)."""
+        box = problem.search_box()
+        if box is None:
+            return np.zeros((0, 2))
+        g, cf = problem.grid_m, self.coarse_factor
+        ox, oy = problem.origin_xy
+        ii = np.arange(np.ceil((box[0] - ox) / g), np.floor((box[1] - ox) / g) + 1)
+        jj = np.arange(np.ceil((box[2] - oy) / g), np.floor((box[3] - oy) / g) + 1)
+        xs, ys = ox + ii * g, oy + jj * g
+        ci, cj = np.flatnonzero(ii % cf == 0), np.flatnonzero(jj % cf == 0)
+        if ci.size == 0 or cj.size == 0:
+            return problem.lattice(g)
+        cx, cy = np.meshgrid(xs[ci], ys[cj])
+        coarse = np.stack([cx.ravel(), cy.ravel()], axis=1)
+        keep = problem.may_contain(coarse, cf * g * np.sqrt(2.0)).reshape(cj.size, ci.size)
+        if not keep.any():
+            return np.zeros((0, 2))
+        mask = np.zeros((jj.size, ii.size), dtype=np.uint8)
+        mask[np.ix_(cj, ci)] = keep
+        # A square dilation, separable: two 1-D running maxima.
+        mask = ndimage.maximum_filter1d(mask, 2 * cf + 1, axis=0)
+        mask = ndimage.maximum_filter1d(mask, 2 * cf + 1, axis=1)
+        rows, cols = np.nonzero(mask)
+        return np.stack([xs[cols], ys[rows]], axis=1)
 
     def _exhaustive(self, problem: WaypointProblem, scored: Scored) -> list[WaypointSolution]:
         pts, objective, _ = scored
