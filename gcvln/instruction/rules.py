@@ -17,7 +17,7 @@ from gcvln.instruction import lexicon as lx
 from gcvln.instruction.base import MAX_INSTRUCTION_CHARS
 from gcvln.instruction.graph import Direction, InstructionGraph, ObjectRef, Relation, Stage
 
-_TOKEN = re.compile(r"\d+(?:\.\d+)?|[a-z]+(?:'[a-z]+)?|[.!?;,]")
+_TOKEN = re.compile(r"\d+(?:st|nd|rd|th)\b|\d+(?:\.\d+)?|[a-z]+(?:'[a-z]+)?|[.!?;,]")
 _NUMBER = re.compile(r"^\d+(?:\.\d+)?$")
 _SENTENCE_END = {".", "!", "?", ";"}
 _CONDITION_STARTS = {"once", "when", "whenever", "as", "after", "before", "where"}
