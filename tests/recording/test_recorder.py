@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 import cv2
 import numpy as np
@@ -36,7 +37,7 @@ EXPECTED_SCHEMAS = {
 }
 
 
-def _summary(path: Path):  # type: ignore[no-untyped-def]
+def _summary(path: Path) -> Any:
     with path.open("rb") as handle:
         return make_reader(handle).get_summary()
 
@@ -88,6 +89,7 @@ def test_images_and_calibration_decode(short_recording: tuple[Path, SyntheticEpi
     _, color = next(read_topic(path, "/camera/color"))
     assert color.format == "jpeg" and color.frame_id == "camera"
     image = cv2.imdecode(np.frombuffer(color.data, np.uint8), cv2.IMREAD_COLOR)
+    assert image is not None
     assert image.shape == (CAMERA.height, CAMERA.width, 3)
     _, depth = next(read_topic(path, "/camera/depth"))
     assert (depth.encoding, depth.width, depth.height, depth.step) == ("16UC1", 320, 200, 640)
@@ -154,7 +156,7 @@ def test_helpers() -> None:
     assert occ.tolist() == [100, 0, -1]
     yaw = 2.5
     c, s = math.cos(yaw), math.sin(yaw)
-    q = matrix_quaternion([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+    q = matrix_quaternion(np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]))
     assert q == pytest.approx((0, 0, math.sin(yaw / 2), math.cos(yaw / 2)))
 
 

@@ -1,4 +1,4 @@
-"""`testbench replay RUN.mcap [--out DIR]`: recompute an episode's metrics and redraw its picture."""
+"""`testbench replay RUN.mcap [--out DIR]`: recompute a run's metrics and redraw its picture."""
 
 from __future__ import annotations
 
