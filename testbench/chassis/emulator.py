@@ -96,6 +96,7 @@ class EmulatedChassis:
         self._next_heartbeat_s = now
         self._next_feedback_s = now
         self._outbox: deque[tuple[float, int, bytes]] = deque()
+        self.silenced = False  # set at run time (e.g. by a signal) to go silent like base_silence
         self.speed_commands = 0
         self.malformed = 0
         self.dropped_tx = 0
@@ -280,7 +281,7 @@ class EmulatedChassis:
         self._outbox.append((now + self.faults.delay_s, arbitration_id, payload))
 
     def _flush(self, now: float) -> None:
-        silent = self.faults.silent_at(now)
+        silent = self.silenced or self.faults.silent_at(now)
         while self._outbox and self._outbox[0][0] <= now:
             _, arbitration_id, payload = self._outbox.popleft()
             if silent:

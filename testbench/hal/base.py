@@ -194,7 +194,7 @@ class BaseDriver(abc.ABC):
             self._brake()
         except Exception as exc:  # stopping is best effort once the link is gone
             log.warning("could not stop %s base: %s", self.kind, exc)
-        log.error("%s", message)
+        log.info("%s", message)  # the caller reports the DriverError
         raise DriverError(message)
 
     # --- backend hooks -----------------------------------------------------------------------

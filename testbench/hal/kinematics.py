@@ -16,7 +16,9 @@ from testbench.hal.constants import DEFAULT_GEOMETRY, DeltaOmniGeometry
 SQRT3 = math.sqrt(3.0)
 
 
-def inverse(twist: Twist, geometry: DeltaOmniGeometry = DEFAULT_GEOMETRY) -> tuple[float, ...]:
+def inverse(
+    twist: Twist, geometry: DeltaOmniGeometry = DEFAULT_GEOMETRY
+) -> tuple[float, float, float]:
     """Wheel rim speeds (v0, v1, v2) in m/s for a body twist."""
     lw = geometry.wheel_distance_m * twist.wz
     v0 = -(SQRT3 / 2.0) * twist.vx + twist.vy / 2.0 + lw

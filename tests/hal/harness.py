@@ -6,10 +6,12 @@ import importlib.util
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from typing import Any
 
 import can
 
-from gcvln.types import Twist
+from gcvln.ports import Clock
+from gcvln.types import Pose2D, Twist
 from testbench.chassis.emulator import EmulatedChassis
 from testbench.chassis.faults import ChassisFaults
 from testbench.chassis.links import chassis_on_pty
@@ -29,16 +31,20 @@ PHYSICS_DT_S = 1.0 / 240.0
 class Rig:
     """step(seconds) advances the clock in physics steps, ticking chassis (if any) and driver."""
 
-    driver: BaseDriver
-    clock: ManualClock
+    driver: Any  # a BaseDriver; backend attributes are inspected by the tests
+    clock: Clock
     wheels: Callable[[], Twist]  # what the base is being driven at
-    chassis: EmulatedChassis | None = None
+    chassis: Any = None  # EmulatedChassis or None
     plant: IdealPlant | None = None
     frames: FrameLog = field(default_factory=FrameLog)
+    physics_step: Callable[[], None] | None = None  # the simulator's step, when there is one
 
     def step(self, seconds: float) -> None:
         for _ in range(round(seconds / PHYSICS_DT_S)):
-            self.clock.advance(PHYSICS_DT_S)
+            if self.physics_step is not None:
+                self.physics_step()
+            elif isinstance(self.clock, ManualClock):
+                self.clock.advance(PHYSICS_DT_S)
             if self.chassis is not None:
                 self.chassis.tick()
             self.driver.tick()
@@ -94,12 +100,24 @@ def make_rig(kind: str, faults: ChassisFaults | None = None) -> Iterator[Rig]:
             link.close()
     elif kind == "sim":
         from testbench.hal import sim_base  # written alongside; joins when present
+        from testbench.robot_model import find_robot
+        from testbench.scenario.models import World
+        from testbench.sim.camera import CameraSettings
+        from testbench.sim.pose_sensor import PoseSettings
+        from testbench.sim.simulation import SensorSettings, Simulation
+        from testbench.world.layout import build_layout
 
-        driver = sim_base.SimBaseDriver(clock=clock, robot=TRIGGER_A_SPEC)
+        layout = build_layout(
+            World.model_validate({"rooms": [{"name": "room", "min": [0, 0], "max": [10, 4]}]})
+        )
+        sensors = SensorSettings(CameraSettings(64, 40, 5.0, False), PoseSettings(0.0))
+        simulation = Simulation(layout, find_robot("hexmove_trigger_a"), Pose2D(2, 2, 0), sensors)
+        driver = sim_base.SimBaseDriver(simulation)
         driver.open()
         try:
-            yield Rig(driver, clock, lambda: driver.commanded)
+            yield Rig(driver, simulation, lambda: driver.commanded, physics_step=simulation.step)
         finally:
             driver.close()
+            simulation.close()
     else:
         raise ValueError(kind)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import pytest
 
 from gcvln.types import Twist
@@ -13,16 +15,13 @@ BACKENDS = available_backends()
 
 
 @pytest.fixture(params=BACKENDS)
-def rig(request):  # type: ignore[no-untyped-def]
-    try:
-        with make_rig(request.param) as r:
-            r.bring_up()
-            yield r
-    except TypeError as exc:  # a backend whose constructor needs more than clock + robot
-        pytest.skip(f"{request.param} backend needs other options: {exc}")
+def rig(request):
+    with make_rig(request.param) as r:
+        r.bring_up()
+        yield r
 
 
-def test_drives_then_zero_after_the_command_watchdog(rig) -> None:  # type: ignore[no-untyped-def]
+def test_drives_then_zero_after_the_command_watchdog(rig) -> None:
     rig.driver.send(Twist(0.3, 0.0, 0.0))
     rig.step(0.3)
     assert rig.wheels().vx == pytest.approx(0.3)
@@ -31,7 +30,7 @@ def test_drives_then_zero_after_the_command_watchdog(rig) -> None:  # type: igno
     assert rig.driver.state().online
 
 
-def test_stop_on_close(rig) -> None:  # type: ignore[no-untyped-def]
+def test_stop_on_close(rig) -> None:
     rig.driver.send(Twist(0.2, 0.1, 0.3))
     rig.step(0.2)
     assert not rig.wheels().is_zero()
@@ -41,17 +40,17 @@ def test_stop_on_close(rig) -> None:  # type: ignore[no-untyped-def]
     assert rig.wheels().is_zero()
 
 
-def test_state_timestamps_are_monotonic(rig) -> None:  # type: ignore[no-untyped-def]
+def test_state_timestamps_are_monotonic(rig) -> None:
     stamps = []
     for _ in range(50):
         rig.driver.send(Twist(0.1, 0.0, 0.0))
         rig.step(0.02)
         stamps.append(rig.driver.state().stamp_s)
-    assert all(b >= a for a, b in zip(stamps, stamps[1:], strict=False))
+    assert all(b >= a for a, b in itertools.pairwise(stamps))
     assert stamps[-1] > stamps[0]
 
 
-def test_odometry_is_in_metres(rig) -> None:  # type: ignore[no-untyped-def]
+def test_odometry_is_in_metres(rig) -> None:
     for _ in range(40):  # 2 s at 0.2 m/s forward
         rig.driver.send(Twist(0.2, 0.0, 0.0))
         rig.step(0.05)
@@ -63,7 +62,7 @@ def test_odometry_is_in_metres(rig) -> None:  # type: ignore[no-untyped-def]
     assert abs(odom.y) < 0.01
 
 
-def test_offline_detection(rig) -> None:  # type: ignore[no-untyped-def]
+def test_offline_detection(rig) -> None:
     if rig.chassis is None:
         pytest.skip("this backend has no link that can go silent")
     rig.driver.send(Twist(0.2, 0.0, 0.0))

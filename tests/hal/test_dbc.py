@@ -31,17 +31,17 @@ DBC_NAMES = {
 
 
 @pytest.fixture(scope="module")
-def db():  # type: ignore[no-untyped-def]
+def db():
     return cantools.database.load_file(str(DBC_PATH))
 
 
-def test_dbc_lists_every_codec_message(db) -> None:  # type: ignore[no-untyped-def]
+def test_dbc_lists_every_codec_message(db) -> None:
     assert set(DBC_NAMES) == set(hexstd.MESSAGES.values())
     assert len(db.messages) == len(DBC_NAMES)
 
 
 @pytest.mark.parametrize("message_type", list(DBC_NAMES))
-def test_dbc_and_codec_agree_on_id_length_and_bytes(db, message_type) -> None:  # type: ignore[no-untyped-def]
+def test_dbc_and_codec_agree_on_id_length_and_bytes(db, message_type) -> None:
     spec = db.get_message_by_name(DBC_NAMES[message_type])
     assert spec.is_extended_frame
     assert spec.frame_id == hexstd.make_id(message_type.FUNC)
@@ -62,7 +62,7 @@ def test_dbc_and_codec_agree_on_id_length_and_bytes(db, message_type) -> None:  
         assert hexstd.decode(spec.frame_id, spec.encode(decoded, scaling=False)) == message
 
 
-def test_dbc_scaling_gives_si_units(db) -> None:  # type: ignore[no-untyped-def]
+def test_dbc_scaling_gives_si_units(db) -> None:
     payload = hexstd.SpeedSet(200, -50, 300, 0).encode()
     physical = db.get_message_by_name("SPEED_SET").decode(payload)
     assert physical["vx"] == pytest.approx(0.2)

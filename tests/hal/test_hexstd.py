@@ -19,7 +19,9 @@ def test_speed_set_bytes_are_little_endian_int16() -> None:
 
 
 @pytest.mark.parametrize("message_type", list(hexstd.MESSAGES.values()))
-def test_every_message_round_trips_at_its_natural_length(message_type: type) -> None:
+def test_every_message_round_trips_at_its_natural_length(
+    message_type: type[hexstd.Message],
+) -> None:
     message = message_type()
     payload = message.encode()
     assert len(payload) == message_type.payload_length()

@@ -56,7 +56,7 @@ def rig() -> tuple[ManualClock, FakeDriver]:
     return clock, driver
 
 
-def test_clamp_limits_speed_norm_and_yaw_rate(rig) -> None:  # type: ignore[no-untyped-def]
+def test_clamp_limits_speed_norm_and_yaw_rate(rig) -> None:
     _, driver = rig
     out = driver.clamp(Twist(3.0, 4.0, -9.0))
     assert math.hypot(out.vx, out.vy) == pytest.approx(0.8)
@@ -65,7 +65,7 @@ def test_clamp_limits_speed_norm_and_yaw_rate(rig) -> None:  # type: ignore[no-u
     assert driver.clamp(Twist(float("nan"), 0.1, 0.0)) == Twist()
 
 
-def test_command_watchdog_zeroes_a_stale_command(rig) -> None:  # type: ignore[no-untyped-def]
+def test_command_watchdog_zeroes_a_stale_command(rig) -> None:
     clock, driver = rig
     driver.send(Twist(0.3, 0, 0))
     for _ in range(24):  # 0.48 s
@@ -80,14 +80,14 @@ def test_command_watchdog_zeroes_a_stale_command(rig) -> None:  # type: ignore[n
     assert driver.written[-1] == Twist()
 
 
-def test_heartbeat_watchdog_stops_brakes_and_raises(rig) -> None:  # type: ignore[no-untyped-def]
+def test_heartbeat_watchdog_stops_brakes_and_raises(rig) -> None:
     clock, driver = rig
     driver.send(Twist(0.2, 0, 0))
     clock.advance(1.4)
     driver.send(Twist(0.2, 0, 0))
     driver.tick()
     clock.advance(0.2)
-    with pytest.raises(DriverError, match="stopped answering: last heartbeat 1.60 s ago"):
+    with pytest.raises(DriverError, match=r"stopped answering: last heartbeat 1\.60 s ago"):
         driver.tick()
     assert driver.written[-1] == Twist() and driver.brakes == 1
     with pytest.raises(DriverError):
@@ -103,12 +103,12 @@ def test_no_heartbeat_at_all_fails_after_the_discovery_timeout() -> None:
     clock.advance(1.9)
     driver.tick()
     clock.advance(0.2)
-    with pytest.raises(DriverError, match="did not answer within 2.0 s"):
+    with pytest.raises(DriverError, match=r"did not answer within 2\.0 s"):
         driver.tick()
 
 
-def test_device_fault_stops_the_base(rig) -> None:  # type: ignore[no-untyped-def]
-    clock, driver = rig
+def test_device_fault_stops_the_base(rig) -> None:
+    _clock, driver = rig
     driver.send(Twist(0.2, 0, 0))
     driver.faults = ("motor:0x01",)
     with pytest.raises(DriverError, match="motor:0x01"):
@@ -116,7 +116,7 @@ def test_device_fault_stops_the_base(rig) -> None:  # type: ignore[no-untyped-de
     assert driver.written[-1] == Twist() and driver.brakes == 1
 
 
-def test_estop_latches_until_released(rig) -> None:  # type: ignore[no-untyped-def]
+def test_estop_latches_until_released(rig) -> None:
     _, driver = rig
     driver.send(Twist(0.2, 0, 0))
     driver.estop()

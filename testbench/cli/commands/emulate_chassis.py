@@ -30,6 +30,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     faults.add_argument("--delay-s", type=float, default=0.0, help="delay every sent frame")
     faults.add_argument("--silent-after-s", type=float, help="go silent after this long")
     faults.add_argument("--silent-for-s", type=float, help="... for this long (default: for good)")
+    faults.add_argument(
+        "--silence-on-sigusr1", action="store_true", help="kill -USR1 toggles silence (a dead base)"
+    )
     faults.add_argument("--error-after-s", type=float, help="raise --error after this long")
     faults.add_argument("--error", choices=ERROR_CHOICES, default="motor", help="which error")
     faults.add_argument("--seed", type=int, default=0, help="seed of the frame drops")
@@ -101,6 +104,12 @@ def run(args: argparse.Namespace) -> int:
                     f"cannot open CAN {args.interface}:{args.channel}: {exc}"
                 ) from exc
             print(f"emulated chassis on CAN {args.interface}:{args.channel}", file=sys.stderr)
+        if args.silence_on_sigusr1:
+
+            def toggle(signum: int, frame: FrameType | None) -> None:
+                chassis.silenced = not chassis.silenced
+
+            signal.signal(signal.SIGUSR1, toggle)
         end = None if args.duration_s is None else time.monotonic() + args.duration_s
         try:
             serve(chassis, until=lambda: end is not None and time.monotonic() >= end)

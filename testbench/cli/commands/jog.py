@@ -78,6 +78,8 @@ def run(args: argparse.Namespace) -> int:
         raise BadInputError("--duration-s must be > 0")
     options = _options(args)
     facts = _facts()
+    where = options.get("port") or f"{args.interface}:{args.channel}"
+    print(f"connecting to the {args.base} base on {where} ...", file=sys.stderr, flush=True)
     clock = MonotonicClock()
     driver: Any = open_base(
         args.base,

@@ -1,0 +1,176 @@
+"""`testbench jog`, `emulate-chassis` and `hal list` as a user runs them (subprocesses, a pty)."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from testbench.chassis.links import open_pty
+from testbench.hal.framelog import FrameRecord, read_jsonl
+
+TESTBENCH = [sys.executable, "-m", "testbench"]
+pytestmark = pytest.mark.slow
+
+
+def _chassis(tmp_path: Path, *extra: str) -> Iterator[tuple[str, Path, int]]:
+    record = tmp_path / "frames.jsonl"
+    proc = subprocess.Popen(
+        [*TESTBENCH, "emulate-chassis", "--serial-pty", "--record", str(record), *extra],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert proc.stdout is not None
+        path = proc.stdout.readline().strip()
+        assert path.startswith("/dev/"), proc.stderr.read() if proc.stderr else ""
+        yield path, record, proc.pid
+    finally:
+        proc.send_signal(signal.SIGINT)
+        try:
+            assert proc.wait(timeout=5) == 0
+        finally:
+            proc.kill()
+
+
+@pytest.fixture
+def chassis(tmp_path: Path) -> Iterator[tuple[str, Path, int]]:
+    yield from _chassis(tmp_path, "--silence-on-sigusr1")
+
+
+def _received(record: Path) -> list[FrameRecord]:
+    time.sleep(0.2)  # let the chassis read the final frames
+    return [f for f in read_jsonl(str(record)) if f.direction == "rx"]
+
+
+def _jog(*args: str, timeout_s: float = 20.0) -> tuple[subprocess.CompletedProcess[str], float]:
+    """Run jog; also return the seconds from its 'connecting' line (driver open) to its exit."""
+    proc = subprocess.Popen(
+        [*TESTBENCH, "jog", *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
+    assert proc.stderr is not None
+    first = proc.stderr.readline()
+    opened_at = time.monotonic()
+    out, err = proc.communicate(timeout=timeout_s)
+    elapsed_s = time.monotonic() - opened_at
+    return subprocess.CompletedProcess(proc.args, proc.returncode, out, first + err), elapsed_s
+
+
+def test_jog_drives_the_chassis_and_ends_with_zero(chassis: tuple[str, Path, int]) -> None:
+    port, record, _ = chassis
+    result, _ = _jog("--base", "serial", "--port", port, "--vx", "0.2", "--duration-s", "2")
+    assert result.returncode == 0, result.stderr
+    lines = [ln for ln in result.stdout.splitlines() if ln.startswith("t=")]
+    assert len(lines) >= 3 and "battery 25.2 V" in lines[-1] and "errors none" in lines[-1]
+    frames = _received(record)
+    assert [f.func for f in frames[:2]] == [0x03, 0x11]  # enable, then state set (mode 2)
+    assert frames[1].payload[0] == 2
+    speed = [f for f in frames if f.func == 0x12]
+    at_200 = [f for f in speed if f.payload == bytes.fromhex("c800000000000000")]
+    assert len(at_200) >= 30
+    assert speed[-1].payload == bytes(8)
+    after_last_speed = frames[frames.index(speed[-1]) + 1 :]
+    assert all(f.func == 0x11 for f in after_last_speed)  # only brake / standby may follow
+
+
+def test_jog_exits_3_soon_after_the_chassis_goes_silent(chassis: tuple[str, Path, int]) -> None:
+    port, record, chassis_pid = chassis
+    proc = subprocess.Popen(
+        [
+            *TESTBENCH,
+            "jog",
+            "--base",
+            "serial",
+            "--port",
+            port,
+            "--vx",
+            "0.2",
+            "--duration-s",
+            "20",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert proc.stdout is not None
+    assert proc.stdout.readline().startswith("connected")
+    time.sleep(0.5)
+    os.kill(chassis_pid, signal.SIGUSR1)  # the chassis stops sending (heartbeats included)
+    silent_at = time.monotonic()
+    assert proc.stderr is not None
+    err = ""
+    while "stopped answering" not in err and proc.poll() is None:
+        err += proc.stderr.readline()
+    reported_after_s = time.monotonic() - silent_at
+    err += proc.communicate(timeout=10)[1]
+    assert proc.returncode == 3, err
+    assert "stopped answering" in err
+    # heartbeat timeout 1.5 s after the last heartbeat (<= 0.1 s before the silence)
+    assert reported_after_s < 2.0
+    frames = _received(record)
+    speed = [f for f in frames if f.func == 0x12]
+    assert speed[-1].payload == bytes(8)
+    assert any(f.func == 0x11 and f.payload[2] == 1 for f in frames)  # brake
+
+
+def test_jog_exits_3_within_2_s_when_nothing_answers() -> None:
+    link = open_pty()
+    try:
+        result, elapsed_s = _jog("--base", "serial", "--port", link.path, "--duration-s", "1")
+    finally:
+        link.close()
+    assert result.returncode == 3
+    assert "did not answer within 2.0 s" in result.stderr
+    assert 2.0 <= elapsed_s < 4.0  # 2 s on the driver's clock, plus process exit under load
+
+
+def test_ctrl_c_during_jog_commands_zero(chassis: tuple[str, Path, int]) -> None:
+    port, record, _ = chassis
+    proc = subprocess.Popen(
+        [
+            *TESTBENCH,
+            "jog",
+            "--base",
+            "serial",
+            "--port",
+            port,
+            "--vx",
+            "0.3",
+            "--duration-s",
+            "20",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert proc.stdout is not None
+    assert proc.stdout.readline().startswith("connected")
+    time.sleep(0.6)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=5)
+    assert proc.returncode == 130 and "interrupted" in err
+    speed = [f for f in _received(record) if f.func == 0x12]
+    assert any(f.payload == bytes.fromhex("2c01000000000000") for f in speed)  # 0.3 m/s
+    assert speed[-1].payload == bytes(8)
+
+
+def test_jog_bad_input_exits_2() -> None:
+    result, _ = _jog("--base", "serial", "--duration-s", "1")
+    assert result.returncode == 2 and "--port" in result.stderr
+
+
+def test_hal_list_names_every_backend_and_its_extra() -> None:
+    result = subprocess.run([*TESTBENCH, "hal", "list"], capture_output=True, text=True, timeout=30)
+    assert result.returncode == 0
+    rows = {tuple(line.split()[:3]) for line in result.stdout.splitlines()[1:]}
+    assert ("base", "can", "yes") in rows and ("base", "serial", "yes") in rows
+    assert any(r[:2] == ("camera", "orbbec") for r in rows)
+    if "pyorbbecsdk" not in sys.modules and os.environ.get("TESTBENCH_HARDWARE") != "1":
+        assert "gcvln-testbench[orbbec]" in result.stdout or ("camera", "orbbec", "yes") in rows
