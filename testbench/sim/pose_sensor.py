@@ -21,14 +21,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
 from gcvln.types import Pose2D, PoseStamped, Twist, wrap_angle
 from testbench.robot_model import PoseSensorModel
 from testbench.sim.faults import FaultSchedule
 
 CONFIDENCE_HIGH = 3
 CONFIDENCE_LOW = 1
+NORMAL_BLOCK = 3 * 256
 
 
 @dataclass(frozen=True)
@@ -61,11 +60,14 @@ class SimPoseSensor:
         self._last_true = start
         self._distance_m = 0.0
         self._budget = 0.0
-        self._err_xy = np.zeros(2)
-        self._err_yaw = 0.0
+        self._err_x = self._err_y = self._err_yaw = 0.0
+        self._normals: list[float] = []
+        self._normals_left = 0
+        self._stamp_s = 0.0
+        self._twist = Twist()
         self._drop_until_s = -math.inf
         self._next_drop_s = self._draw_next_drop(0.0)
-        self._latest = PoseStamped(Pose2D(), 0.0, CONFIDENCE_HIGH, Twist())
+        self._latest: PoseStamped | None = None
 
     def _draw_next_drop(self, now_s: float) -> float:
         rate = self.model.confidence_drop_rate_hz
@@ -73,44 +75,68 @@ class SimPoseSensor:
             return math.inf
         return now_s + float(self._confidence_rng.exponential(1.0 / rate))
 
+    def _normal(self) -> float:
+        # Drawn in blocks: numpy per-call overhead dominates a 240 Hz loop otherwise.
+        if self._normals_left == 0:
+            self._normals = self._rng.standard_normal(NORMAL_BLOCK).tolist()
+            self._normals_left = NORMAL_BLOCK
+        self._normals_left -= 1
+        return float(self._normals[NORMAL_BLOCK - 1 - self._normals_left])
+
     def update(self, true_pose: Pose2D, twist: Twist, now_s: float) -> None:
         """Advance the drift to the base's true world pose at now_s (every physics step)."""
-        ds = true_pose.distance_to(self._last_true)
+        last = self._last_true
+        ds = math.hypot(true_pose.x - last.x, true_pose.y - last.y)
         self._last_true = true_pose
         if ds > 0.0:
             self._distance_m += ds
-            k = self.settings.drift_per_m + self._faults.total("odometry_drift", now_s, "per_m")
+            k = self.settings.drift_per_m
+            if self._faults.faults:
+                k += self._faults.total("odometry_drift", now_s, "per_m")
             if k > 0.0:
                 b0, b1 = self._budget, self._budget + k * ds
                 self._budget = b1
-                var_xy = (2.0 / math.pi) * (b1 * b1 - b0 * b0)
+                grow = b1 * b1 - b0 * b0
+                sd_xy = math.sqrt((2.0 / math.pi) * grow)
                 ratio = self.model.yaw_drift_ratio
-                var_yaw = (math.pi / 2.0) * ratio * ratio * (b1 * b1 - b0 * b0)
-                draw = self._rng.standard_normal(3)
-                self._err_xy += draw[:2] * math.sqrt(var_xy)
-                self._err_yaw += float(draw[2]) * math.sqrt(var_yaw)
+                sd_yaw = math.sqrt((math.pi / 2.0) * ratio * ratio * grow)
+                self._err_x += self._normal() * sd_xy
+                self._err_y += self._normal() * sd_xy
+                self._err_yaw += self._normal() * sd_yaw
         if now_s >= self._next_drop_s:
             self._drop_until_s = now_s + self.model.confidence_drop_duration_s
             self._next_drop_s = self._draw_next_drop(now_s)
-        confidence = CONFIDENCE_LOW if now_s < self._drop_until_s else CONFIDENCE_HIGH
-        odom_true = self._start_inv.compose(true_pose)
+        self._stamp_s = now_s
+        self._twist = twist
+        self._latest = None
+
+    def _compose(self) -> PoseStamped:
+        odom_true = self._start_inv.compose(self._last_true)
         estimate = Pose2D(
-            odom_true.x + float(self._err_xy[0]),
-            odom_true.y + float(self._err_xy[1]),
+            odom_true.x + self._err_x,
+            odom_true.y + self._err_y,
             wrap_angle(odom_true.yaw + self._err_yaw),
         )
-        self._latest = PoseStamped(estimate, now_s, confidence, twist)
+        confidence = CONFIDENCE_LOW if self._stamp_s < self._drop_until_s else CONFIDENCE_HIGH
+        return PoseStamped(estimate, self._stamp_s, confidence, self._twist)
+
+    @property
+    def latest(self) -> PoseStamped:
+        """The newest sample (odom frame), regardless of faults."""
+        if self._latest is None:
+            self._latest = self._compose()
+        return self._latest
 
     def read(self) -> PoseStamped | None:
         """The newest pose (odom frame), or None while a sensor_stop fault silences the sensor."""
-        if self._faults.sensor_stopped("pose", self._latest.stamp_s):
+        if self._faults.faults and self._faults.sensor_stopped("pose", self._stamp_s):
             return None
-        return self._latest
+        return self.latest
 
     @property
     def estimate(self) -> Pose2D:
         """The current odom-frame estimate, regardless of faults (for the camera's pose)."""
-        return self._latest.pose
+        return self.latest.pose
 
     @property
     def distance_m(self) -> float:
@@ -120,7 +146,7 @@ class SimPoseSensor:
     @property
     def position_error_m(self) -> float:
         """Norm of the current position error (m): how far odom is from the truth."""
-        return float(np.hypot(*self._err_xy))
+        return math.hypot(self._err_x, self._err_y)
 
     @property
     def yaw_error_rad(self) -> float:

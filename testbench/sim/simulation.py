@@ -31,7 +31,6 @@ from testbench.world.layout import Layout
 log = logging.getLogger(__name__)
 
 PHYSICS_RATE_HZ = 240
-GRAVITY_M_S2 = 9.81
 
 
 @dataclass(frozen=True)
@@ -127,7 +126,9 @@ class Simulation:
         p.setPhysicsEngineParameter(
             fixedTimeStep=self.dt_s, deterministicOverlappingPairs=1, physicsClientId=cid
         )
-        p.setGravity(0.0, 0.0, -GRAVITY_M_S2, physicsClientId=cid)
+        # Every world body is static and the robot is held planar, so gravity would only make
+        # the held body sag by g dt^2 per step: it is off.
+        p.setGravity(0.0, 0.0, 0.0, physicsClientId=cid)
         self.world: BuiltWorld = build_world(cid, layout)
         self.base = SimBase(
             cid, robot, start, self.dt_s, self.faults, floor_body=self.world.floor_body
