@@ -15,7 +15,7 @@ from gcvln.types import FloatArray, Pose2D, RobotSpec, Twist, wrap_angle
 class FollowerSettings:
     """Lookahead along the path (m), arrival tolerance (m), heading gain (1/s)."""
 
-    lookahead_m: float = 0.6
+    lookahead_m: float = 0.3
     arrive_tolerance_m: float = 0.15
     heading_gain_per_s: float = 2.5
     speed_fraction: float = 0.9

@@ -1,0 +1,45 @@
+"""Build the agent a scenario asks for (`agent.kind`)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from gcvln.config import AgentConfig
+from gcvln.ports import Agent
+from gcvln.types import FloatArray
+from testbench.errors import BadInputError
+from testbench.robot_model import RobotModel
+from testbench.runner.context import EpisodeContext
+from testbench.scenario import Scenario
+
+
+def build_agent(
+    scenario: Scenario, ctx: EpisodeContext, robot: RobotModel, config: AgentConfig
+) -> Agent:
+    kind = scenario.agent.kind
+    if kind == "reference":
+        from testbench.agents.reference import ReferenceAgent
+
+        return ReferenceAgent(
+            ctx.world_to_odom(_reference_route(scenario, ctx, robot)), robot.spec()
+        )
+    raise BadInputError(f"agent kind '{kind}' is not available yet in this build")
+
+
+# The default reference path hugs obstacles at exactly the footprint radius; the reference
+# agent drives the same geodesic with this much extra clearance so it does not brush them.
+REFERENCE_CLEARANCE_MARGIN_M = 0.12
+
+
+def _reference_route(scenario: Scenario, ctx: EpisodeContext, robot: RobotModel) -> FloatArray:
+    """The path the reference agent drives (world frame): the scenario's own reference path,
+    or the geodesic with a clearance margin when the scenario gives none."""
+    if scenario.reference_path:
+        return ctx.reference_path_xy
+    from testbench.world.ground_truth import ground_truth
+
+    radius = robot.geometry.footprint_radius_m + REFERENCE_CLEARANCE_MARGIN_M
+    start = (ctx.start.x, ctx.start.y)
+    goal = (float(ctx.goal_xy[0]), float(ctx.goal_xy[1]))
+    route = ground_truth(ctx.layout, radius).shortest_path(start, goal)
+    return np.asarray(route, dtype=float) if route else ctx.reference_path_xy

@@ -1,0 +1,75 @@
+"""`testbench run`: one scenario through the full stack, with live progress and a result table."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from testbench.errors import BadInputError
+
+NAME = "run"
+HELP = "run one scenario (simulation, hardware in the loop, or on the robot)"
+ORDER = 10
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("scenario", metavar="SCENARIO.yaml", help="scenario file (testbench/v1)")
+    parser.add_argument("--out", metavar="DIR", help="output folder (default runs/<name>-<time>/)")
+    parser.add_argument("--seed", type=int, help="override the scenario's seed")
+    parser.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a scenario key by dotted path, e.g. agent.ablation=no_backtracking",
+    )
+    parser.add_argument("--gui", action="store_true", help="open PyBullet's window")
+    parser.add_argument("--realtime", action="store_true", help="pace to the wall clock")
+    parser.add_argument("--no-record", action="store_true", help="do not write run.mcap")
+    parser.add_argument(
+        "--base",
+        choices=("sim", "can", "serial"),
+        default=None,
+        help="base driver: sim, or the real CAN/serial driver against the emulated chassis",
+    )
+    parser.add_argument(
+        "--hardware", metavar="CONFIG", help="run on the robot with this hardware.yaml"
+    )
+    parser.add_argument("--yes", action="store_true", help="do not ask for confirmation")
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.hardware and args.base:
+        raise BadInputError("--hardware and --base exclude each other (the robot has one base)")
+    if args.hardware:
+        from testbench.runner.on_robot import run_on_robot
+
+        return run_on_robot(args)
+    from testbench.cli.progress import ProgressLine, print_result_table
+    from testbench.runner.api import run_scenario
+    from testbench.runner.episode import RunOptions
+    from testbench.runner.expectations import exit_status
+    from testbench.scenario import load_scenario
+
+    path = Path(args.scenario)
+    scenario = load_scenario(path, args.overrides)
+    options = RunOptions(
+        seed=args.seed, gui=args.gui, realtime=args.realtime, base=args.base or "sim"
+    )
+    line = ProgressLine(scenario.name, sys.stderr)
+    try:
+        result = run_scenario(
+            scenario,
+            options,
+            Path(args.out) if args.out else None,
+            record=not args.no_record,
+            progress=line.update,
+            source_text=path.read_text(encoding="utf-8"),
+            overrides=args.overrides,
+        )
+    finally:
+        line.close()
+    print_result_table(result, sys.stdout)
+    return exit_status(scenario.expect, result)

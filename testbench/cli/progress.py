@@ -1,0 +1,70 @@
+"""Terminal output for runs: a live progress line and the result table."""
+
+from __future__ import annotations
+
+from typing import TextIO
+
+from testbench.runner.episode import Progress
+from testbench.runner.result import Result
+
+
+class ProgressLine:
+    """One line rewritten in place on a terminal; a line every 10 simulated s otherwise."""
+
+    def __init__(self, name: str, stream: TextIO) -> None:
+        self.name = name
+        self.stream = stream
+        self.tty = stream.isatty()
+        self._next_plain_s = 0.0
+        self._shown = False
+
+    def update(self, p: Progress) -> None:
+        text = (
+            f"{self.name}  t={p.sim_time_s:6.1f} s  driven {p.driven_m:5.1f} m  "
+            f"to goal {p.goal_distance_m:5.1f} m  {p.status}"
+        )
+        if self.tty:
+            self.stream.write("\r\x1b[2K" + text[:160])
+            self.stream.flush()
+            self._shown = True
+        elif p.sim_time_s >= self._next_plain_s:
+            self._next_plain_s = p.sim_time_s + 10.0
+            self.stream.write(text + "\n")
+            self.stream.flush()
+
+    def close(self) -> None:
+        if self.tty and self._shown:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def print_result_table(result: Result, stream: TextIO) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title=f"{result.scenario} (seed {result.seed}, agent {result.agent})")
+    table.add_column("metric")
+    table.add_column("value", justify="right")
+    rows = [
+        ("success", "yes" if result.success else "no"),
+        ("stop reason", result.stop_reason),
+        ("navigation error", f"{result.ne:.2f} m"),
+        ("oracle success", "yes" if result.osr else "no"),
+        ("SPL", f"{result.spl:.3f}"),
+        ("nDTW / SDTW", f"{result.ndtw:.3f} / {result.sdtw:.3f}"),
+        ("path length", f"{result.path_length:.2f} m (shortest {result.shortest_path_m:.2f} m)"),
+        ("collisions", str(result.collisions)),
+        ("simulated / wall time", f"{result.sim_time_s:.1f} s / {result.wall_time_s:.1f} s"),
+        (
+            "planning median / p95",
+            f"{result.planning_ms_median:.1f} / {result.planning_ms_p95:.1f} ms",
+        ),
+        ("expectation", "met" if result.expect_met else "; ".join(result.expect_failures)),
+    ]
+    if result.fault:
+        rows.insert(2, ("fault", result.fault))
+    for key, value in rows:
+        table.add_row(key, value)
+    Console(file=stream, width=100).print(table)
+    if result.out_dir:
+        stream.write(f"artefacts: {result.out_dir}\n")

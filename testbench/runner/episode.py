@@ -1,0 +1,284 @@
+"""One episode: world, sensors, base (HAL), agent; physics, control and camera at their rates.
+
+Time is simulated (240 Hz physics, 20 Hz control, the camera at its own rate); with
+`realtime` the loop is paced to the wall clock. The agent sees only its ports (pose in the
+odom frame, camera frames, base state); ground truth is used for metrics alone.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gcvln.config import AgentConfig
+from gcvln.ports import Agent
+from gcvln.types import Observation, PoseStamped, RgbdFrame, Stop, Twist
+from testbench.errors import RuntimeFault
+from testbench.robot_model import RobotModel, find_robot
+from testbench.runner.context import EpisodeContext, build_context
+from testbench.runner.expectations import unmet_expectations
+from testbench.runner.metrics import episode_metrics
+from testbench.runner.result import Result
+from testbench.scenario import Scenario
+from testbench.sim.simulation import SensorSettings, Simulation
+
+log = logging.getLogger(__name__)
+
+CONTROL_RATE_HZ = 20.0
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    """How to run an episode (the `testbench run` flags that are not scenario overrides)."""
+
+    seed: int | None = None
+    gui: bool = False
+    realtime: bool = False
+    record_path: Path | None = None
+    base: str = "sim"
+    control_rate_hz: float = CONTROL_RATE_HZ
+
+
+@dataclass(frozen=True)
+class Progress:
+    """A snapshot for the live progress line."""
+
+    sim_time_s: float
+    driven_m: float
+    goal_distance_m: float
+    status: str
+
+
+@dataclass
+class EpisodeTrace:
+    """What happened, in the world frame: for metrics, pictures and recordings."""
+
+    path_xy: list[tuple[float, float]] = field(default_factory=list)
+    stamps_s: list[float] = field(default_factory=list)
+    planning_ms: list[float] = field(default_factory=list)
+    stop_reason: str = "stopped"
+    fault: str | None = None
+    agent_stopped: bool = False
+
+
+class _SilenceWatch:
+    """How long a sensor has been silent (simulated seconds)."""
+
+    def __init__(self) -> None:
+        self.last_s = 0.0
+
+    def seen(self, now_s: float) -> None:
+        self.last_s = now_s
+
+    def silent_for(self, now_s: float) -> float:
+        return now_s - self.last_s
+
+
+def run_episode(
+    scenario: Scenario,
+    options: RunOptions = RunOptions(),
+    progress: Callable[[Progress], None] | None = None,
+    recorder_factory: Callable[[EpisodeContext, Simulation], Any] | None = None,
+) -> tuple[Result, EpisodeTrace, EpisodeContext]:
+    """Run one scenario to its end and return its result, trace and context."""
+    seed = scenario.seed if options.seed is None else int(options.seed)
+    robot: RobotModel = find_robot(scenario.robot.model)
+    ctx = build_context(scenario, robot, seed)
+    config = AgentConfig(seed=seed).with_params(scenario.agent.params)
+    wall_start = time.perf_counter()
+    trace = EpisodeTrace()
+    sim = Simulation(
+        ctx.layout,
+        robot,
+        ctx.start,
+        SensorSettings.from_any(scenario.sensors),
+        scenario.faults,
+        seed=seed,
+        gui=options.gui,
+        control_rate_hz=options.control_rate_hz,
+    )
+    recorder = None
+    try:
+        from testbench.agents.factory import build_agent
+        from testbench.runner.base_link import open_episode_base
+
+        base = open_episode_base(options.base, sim, robot, ctx, seed)
+        agent = build_agent(scenario, ctx, robot, config)
+        recorder = recorder_factory(ctx, sim) if recorder_factory else None
+        try:
+            _loop(scenario, sim, base, agent, ctx, config, options, trace, progress, recorder)
+        finally:
+            base.close()
+    finally:
+        sim_time_s = sim.now_s()
+        collisions = sim.collisions
+        sim.close()
+    wall_time_s = time.perf_counter() - wall_start
+    result = _result(scenario, seed, ctx, trace, collisions, sim_time_s, wall_time_s, options)
+    if recorder is not None:
+        recorder.finish(result, trace)
+    return result, trace, ctx
+
+
+def _loop(
+    scenario: Scenario,
+    sim: Simulation,
+    base: Any,
+    agent: Agent,
+    ctx: EpisodeContext,
+    config: AgentConfig,
+    options: RunOptions,
+    trace: EpisodeTrace,
+    progress: Callable[[Progress], None] | None,
+    recorder: Any,
+) -> None:
+    limits = scenario.limits
+    pending: RgbdFrame | None = None
+    camera_watch, pose_watch = _SilenceWatch(), _SilenceWatch()
+    driven_m = 0.0
+    last_xy = ctx.start.xy
+    trace.path_xy.append((float(last_xy[0]), float(last_xy[1])))
+    trace.stamps_s.append(0.0)
+    needs_camera = bool(getattr(agent, "needs_camera", True)) or recorder is not None
+    wall_t0 = time.perf_counter()
+    next_progress_s = 0.0
+    while True:
+        try:
+            sim.step()
+            base.tick()
+        except RuntimeFault as exc:
+            trace.stop_reason, trace.fault = "fault", str(exc)
+            log.error("runtime fault: %s", exc)
+            return
+        now = sim.now_s()
+        frame = sim.read_camera() if needs_camera else None
+        if frame is not None:
+            pending = frame
+            camera_watch.seen(now)
+            if recorder is not None:
+                recorder.camera(now, frame)
+        if not sim.is_control_step():
+            continue
+        true_pose = sim.true_pose()
+        xy = true_pose.xy
+        driven_m += float(np.linalg.norm(xy - last_xy))
+        last_xy = xy
+        trace.path_xy.append((float(xy[0]), float(xy[1])))
+        trace.stamps_s.append(now)
+        pose: PoseStamped | None = sim.read_pose()
+        if pose is not None:
+            pose_watch.seen(now)
+        silent = _silent_sensor(needs_camera, camera_watch, pose_watch, now, config)
+        if silent:
+            trace.stop_reason, trace.fault = "fault", silent
+            log.error("%s", silent)
+            return
+        state = base.state()
+        observation = Observation(now, pose, pending, state)
+        pending = None
+        tic = time.perf_counter()
+        action = agent.step(observation)
+        trace.planning_ms.append((time.perf_counter() - tic) * 1000.0)
+        if recorder is not None:
+            recorder.control(now, sim, pose, action, agent)
+        if isinstance(action, Stop):
+            trace.stop_reason, trace.agent_stopped = action.reason, True
+            return
+        try:
+            base.send(action if isinstance(action, Twist) else Twist())
+        except RuntimeFault as exc:
+            trace.stop_reason, trace.fault = "fault", str(exc)
+            return
+        if now >= limits.time_s:
+            trace.stop_reason = "time_limit"
+            return
+        if driven_m >= limits.distance_m:
+            trace.stop_reason = "distance_limit"
+            return
+        if progress is not None and now >= next_progress_s:
+            next_progress_s = now + 0.5
+            status = str(getattr(agent, "status", lambda: "")() or "")
+            progress(Progress(now, driven_m, float(ctx.goal_distance(xy[None, :])[0]), status))
+        if options.realtime:
+            ahead_s = now - (time.perf_counter() - wall_t0)
+            if ahead_s > 0:
+                time.sleep(ahead_s)
+
+
+def _silent_sensor(
+    needs_camera: bool,
+    camera: _SilenceWatch,
+    pose: _SilenceWatch,
+    now_s: float,
+    config: AgentConfig,
+) -> str | None:
+    limit = config.sensor_timeout_s
+    if pose.silent_for(now_s) > limit:
+        return f"pose sensor silent for {pose.silent_for(now_s):.1f} s (limit {limit:g} s)"
+    if needs_camera and camera.silent_for(now_s) > limit:
+        return f"camera silent for {camera.silent_for(now_s):.1f} s (limit {limit:g} s)"
+    return None
+
+
+def _result(
+    scenario: Scenario,
+    seed: int,
+    ctx: EpisodeContext,
+    trace: EpisodeTrace,
+    collisions: int,
+    sim_time_s: float,
+    wall_time_s: float,
+    options: RunOptions,
+) -> Result:
+    path = np.asarray(trace.path_xy, dtype=float)
+    metrics = episode_metrics(
+        path,
+        ctx.reference_path_xy,
+        ctx.goal_distance,
+        ctx.shortest_path_m,
+        scenario.goal.radius,
+        trace.agent_stopped,
+        collisions,
+    )
+    planning = np.asarray(trace.planning_ms or [0.0])
+    result = Result(
+        scenario=scenario.name,
+        seed=seed,
+        success=metrics.success,
+        ne=metrics.ne,
+        osr=metrics.osr,
+        spl=metrics.spl,
+        ndtw=metrics.ndtw,
+        sdtw=metrics.sdtw,
+        path_length=metrics.path_length,
+        collisions=metrics.collisions,
+        stop_reason=trace.stop_reason,
+        sim_time_s=round(sim_time_s, 6),
+        wall_time_s=wall_time_s,
+        planning_ms_median=float(np.median(planning)),
+        planning_ms_p95=float(np.percentile(planning, 95)),
+        agent=scenario.agent.kind,
+        ablation=str(getattr(scenario.agent.ablation, "value", scenario.agent.ablation)),
+        base=options.base,
+        shortest_path_m=ctx.shortest_path_m,
+        goal_radius_m=scenario.goal.radius,
+        final_xy=[float(path[-1, 0]), float(path[-1, 1])],
+        sim_rtf=sim_time_s / wall_time_s if wall_time_s > 0 else 0.0,
+        fault=trace.fault,
+    )
+    failures = unmet_expectations(scenario.expect, result)
+    result.expect_met = not failures
+    result.expect_failures = failures
+    if not math.isfinite(result.ne):
+        log.warning("the robot ended where the goal is unreachable on the ground-truth map")
+    return result
+
+
+__all__ = ["EpisodeTrace", "Progress", "RunOptions", "run_episode"]

@@ -1,0 +1,100 @@
+"""End to end with the reference agent: every library scenario, determinism, the CLI contract."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from testbench.runner.api import run
+from testbench.runner.result import TIMING_FIELDS
+
+SCENARIOS = sorted((Path(__file__).resolve().parents[2] / "scenarios").glob("*.yaml"))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("path", SCENARIOS, ids=[p.stem for p in SCENARIOS])
+def test_reference_agent_reaches_every_goal(path: Path, tmp_path: Path) -> None:
+    result = run(path, agent__kind="reference", out_dir=tmp_path, record=False)
+    assert result.success, result
+    assert result.spl >= 0.9
+    assert result.collisions == 0
+    assert result.stop_reason == "stopped"
+    written = json.loads((tmp_path / "result.json").read_text())
+    for key in (
+        "scenario",
+        "seed",
+        "success",
+        "ne",
+        "osr",
+        "spl",
+        "ndtw",
+        "sdtw",
+        "path_length",
+        "collisions",
+        "stop_reason",
+        "sim_time_s",
+        "wall_time_s",
+        "planning_ms_median",
+        "planning_ms_p95",
+    ):
+        assert key in written
+
+
+@pytest.mark.slow
+def test_same_seed_same_result(tmp_path: Path) -> None:
+    hall = SCENARIOS[0].parent / "hall.yaml"
+    a = run(hall, agent__kind="reference", out_dir=tmp_path / "a", record=False).to_json_dict()
+    b = run(hall, agent__kind="reference", out_dir=tmp_path / "b", record=False).to_json_dict()
+    for d in (a, b):
+        for key in (*TIMING_FIELDS, "out_dir"):
+            d.pop(key)
+    assert a == b
+
+
+def test_cli_rejects_hardware_with_base(tmp_path: Path) -> None:
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "testbench",
+            "run",
+            str(SCENARIOS[0]),
+            "--base",
+            "can",
+            "--hardware",
+            "robots/hexmove_urdf/hardware.yaml",
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert out.returncode == 2
+    assert "--hardware" in out.stderr and "Traceback" not in out.stderr
+
+
+@pytest.mark.slow
+def test_cli_exit_1_when_expectation_fails(tmp_path: Path) -> None:
+    # A goal radius of 0.01 m cannot be met by stopping 0.15 m from the path's end.
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "testbench",
+            "run",
+            str(SCENARIOS[0].parent / "hall.yaml"),
+            "--set",
+            "agent.kind=reference",
+            "--set",
+            "goal.radius=0.01",
+            "--no-record",
+            "--out",
+            str(tmp_path),
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert out.returncode == 1, out.stderr
+    assert json.loads((tmp_path / "result.json").read_text())["success"] is False
