@@ -222,6 +222,8 @@ TASK_VERBS = {
 }
 # Verb words that are common nouns too ("the tv stand", "the exit"): a noun inside a noun phrase.
 AMBIGUOUS_VERBS = {
+    "switch",
+    "switches",
     "stand",
     "exit",
     "step",
@@ -755,6 +757,7 @@ NP_BREAKERS = {
     "only",
     "even",
     "already",
+    "prior",
     "towards",
 }
 

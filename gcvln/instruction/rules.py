@@ -252,6 +252,8 @@ def split_clauses(tokens: list[str]) -> list[tuple[str, list[str]]]:
             and current[-1] not in ("to", "and", "you", "will", "should", "then", "must", "or")
             and current[-1] not in _ALL_VERBS
             and current[-1] not in lx.NUMBER_WORDS
+            and current[-1] not in lx.SHARP_WORDS
+            and current[-1] not in lx.SLIGHT_WORDS
             and not _NUMBER.match(current[-1])
             and t not in lx.UNIT_TO_M
             and nxt not in ("on", "off")
@@ -384,8 +386,9 @@ class _ClauseReader:
             c.slight = c.slight or t in lx.SLIGHT_WORDS
             return i + 1
         if t in ("left", "right"):
-            if t == "right" and nxt in _INTENSIFIER_NEXT:
-                return i + 1
+            turning = c.turned and c.turn_sign is None
+            if t == "right" and nxt in _INTENSIFIER_NEXT and not turning:
+                return i + 1  # "right in front of", "right there": not a direction
             self._side_direction(1.0 if t == "left" else -1.0)
             return i + 1
         if t in ("on", "to") or (t in ("left", "right") and nxt == "of"):
@@ -432,7 +435,7 @@ class _ClauseReader:
             if w in ("a", "an", "the", "your", "next", "first", "quick", "another", "immediate"):
                 j += 1
                 continue
-            if w in lx.SLIGHT_WORDS or w in lx.SHARP_WORDS:
+            if w in lx.SLIGHT_WORDS or w in lx.SHARP_WORDS or w in ("turn", "turns"):
                 slight = slight or w in lx.SLIGHT_WORDS
                 j += 1
                 continue
@@ -531,9 +534,6 @@ class _ClauseReader:
             rel = Relation.NEAR
         if word == "from" and "task" in c.kinds:
             rel = Relation.NEAR  # "bring me the book from the office": go there
-        if word == "around" and (c.turned and not c.nodes):
-            c.turn_around = True
-            return j
         if word in ("of", "for", "like") and not self.c.nodes:
             return j
         role = "plain"
