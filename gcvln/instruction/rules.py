@@ -90,6 +90,10 @@ _ACTION_FOLLOWERS = (
     | lx.BACK_WORDS
     | {"left", "right", "there", "still", "up", "down", "around", "into", "through", "out"}
 )
+# Prepositions indexed by their first word, longest phrase first.
+_PREPOSITIONS_BY_FIRST: dict[str, list[tuple[tuple[str, ...], Relation]]] = {}
+for _words, _rel in sorted(lx.PREPOSITIONS, key=lambda p: -len(p[0])):
+    _PREPOSITIONS_BY_FIRST.setdefault(_words[0], []).append((_words, _rel))
 _UNIT_NOT_OBJECT = set(lx.UNIT_TO_M) - {"step", "steps"}
 _PERCEIVE_VERBS = {"see", "notice", "spot", "look"}
 _LOCATIVE_PREPS = {"at", "by", "near", "beside", "next", "before", "in", "on", "after"}
@@ -521,7 +525,7 @@ class _ClauseReader:
         return end
 
     def _preposition_at(self, i: int) -> tuple[Relation | None, int]:
-        for words, rel in lx.PREPOSITIONS:
+        for words, rel in _PREPOSITIONS_BY_FIRST.get(self.t[i], ()):
             k = len(words)
             if tuple(self.t[i : i + k]) == words:
                 return rel, i + k
