@@ -11,11 +11,18 @@ from testbench.errors import BadInputError
 from testbench.robot_model import RobotModel
 from testbench.runner.context import EpisodeContext
 from testbench.scenario import Scenario
+from testbench.sim.simulation import Simulation
 
 
 def build_agent(
-    scenario: Scenario, ctx: EpisodeContext, robot: RobotModel, config: AgentConfig
+    scenario: Scenario,
+    ctx: EpisodeContext,
+    robot: RobotModel,
+    config: AgentConfig,
+    sim: Simulation | None = None,
 ) -> Agent:
+    """The agent of `scenario.agent.kind`. `sim` gives simulated perception (the segmentation
+    detector and its faults); on the robot it is None and real detectors are used."""
     kind = scenario.agent.kind
     if kind == "reference":
         from testbench.agents.reference import ReferenceAgent

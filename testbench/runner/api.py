@@ -22,7 +22,7 @@ def default_out_dir(name: str, prefix: str = "") -> Path:
 
 def run_scenario(
     scenario: Scenario,
-    options: RunOptions = RunOptions(),
+    options: RunOptions | None = None,
     out_dir: Path | None = None,
     record: bool = True,
     progress: Callable[[Progress], None] | None = None,
@@ -30,6 +30,7 @@ def run_scenario(
     overrides: Sequence[str] = (),
 ) -> Result:
     """Run a loaded scenario; write result.json (and run.mcap, topdown.png) into out_dir."""
+    options = options or RunOptions()
     out = out_dir or default_out_dir(scenario.name)
     out.mkdir(parents=True, exist_ok=True)
     from testbench.runner.artefacts import ArtefactWriter

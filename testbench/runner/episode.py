@@ -83,11 +83,12 @@ class _SilenceWatch:
 
 def run_episode(
     scenario: Scenario,
-    options: RunOptions = RunOptions(),
+    options: RunOptions | None = None,
     progress: Callable[[Progress], None] | None = None,
     recorder_factory: Callable[[EpisodeContext, Simulation], Any] | None = None,
 ) -> tuple[Result, EpisodeTrace, EpisodeContext]:
     """Run one scenario to its end and return its result, trace and context."""
+    options = options or RunOptions()
     seed = scenario.seed if options.seed is None else int(options.seed)
     robot: RobotModel = find_robot(scenario.robot.model)
     ctx = build_context(scenario, robot, seed)
@@ -110,7 +111,7 @@ def run_episode(
         from testbench.runner.base_link import open_episode_base
 
         base = open_episode_base(options.base, sim, robot, ctx, seed)
-        agent = build_agent(scenario, ctx, robot, config)
+        agent = build_agent(scenario, ctx, robot, config, sim)
         recorder = recorder_factory(ctx, sim) if recorder_factory else None
         try:
             _loop(scenario, sim, base, agent, ctx, config, options, trace, progress, recorder)
