@@ -128,8 +128,13 @@ _JSON_SCHEMAS: dict[str, tuple[str, dict[str, Any]]] = {
         "testbench.Stop",
         {
             "type": "object",
-            "properties": {"t_s": _NUMBER, "reason": {"type": "string"}},
-            "required": ["t_s", "reason"],
+            "properties": {
+                "t_s": _NUMBER,
+                "reason": {"type": "string"},
+                "agent_stopped": {"type": "boolean"},
+                "collisions": {"type": ["integer", "null"]},
+            },
+            "required": ["t_s", "reason", "agent_stopped"],
         },
     ),
 }
@@ -843,12 +848,24 @@ class EpisodeRecorder:
             body.update(x=at.x, y=at.y)
         self._log_json(TOPIC_EVAL_COLLISION, t, body)
 
-    def record_stop(self, t_s: float, reason: str) -> None:
+    def record_stop(
+        self,
+        t_s: float,
+        reason: str,
+        *,
+        agent_stopped: bool | None = None,
+        collisions: int | None = None,
+    ) -> None:
         """Why the episode ended: a stop_reason of the evaluation (stopped, search_bound,
-        time_limit, distance_limit, fault)."""
+        time_limit, distance_limit, fault). agent_stopped: whether the agent itself stopped
+        (default: reason is stopped or search_bound). collisions: the run's collision count, if
+        it counts them itself (replay then uses it instead of counting record_collision calls)."""
         t = self._tick(t_s)
         self._stop_reason = reason
-        self._log_json(TOPIC_EVAL_STOP, t, {"t_s": t, "reason": reason})
+        stopped = reason in ("stopped", "search_bound") if agent_stopped is None else agent_stopped
+        body = {"t_s": t, "reason": reason, "agent_stopped": bool(stopped)}
+        body["collisions"] = None if collisions is None else int(collisions)
+        self._log_json(TOPIC_EVAL_STOP, t, body)
 
     def close(self, result: Mapping[str, Any] | None = None) -> None:
         """Finish the file; `result` (the result.json dict) is stored for replay. Idempotent."""
@@ -885,6 +902,95 @@ class EpisodeRecorder:
             log_time=_ns(t),
         )
         self.counts.add(topic)
+
+
+class RunRecorder:
+    """The episode runner's recorder hook (run_episode's recorder_factory returns one).
+
+    camera(now_s, frame) per camera frame; control(now_s, sim, pose, action, agent) per
+    control step (ground truth from sim.true_pose(), odometry from the pose reading);
+    finish(result, trace) at the end. Trace samples the hook has not seen (a step that ended
+    before control was called) are appended from the trace, so replay sees exactly the path
+    the metrics were computed from. Agents may offer `drain_events()` -> [(event, data)],
+    `plan_snapshot()` -> PlanSnapshot and `occupancy_map()` -> (int8 grid, GridFrame).
+    """
+
+    def __init__(self, recorder: EpisodeRecorder, start: Pose2D) -> None:
+        self.recorder = recorder
+        self._samples = 1
+        self._last = start
+        self._plan: PlanSnapshot | None = None
+        recorder.record_pose(0.0, start, Pose2D())  # the runner's path starts at the start pose
+
+    @classmethod
+    def open(
+        cls,
+        path: Path | str,
+        *,
+        scenario_name: str,
+        scenario_source: str,
+        overrides: Sequence[str],
+        seed: int,
+        agent: str,
+        start: Pose2D,
+        scenario_file: str = "",
+        options: RecorderOptions | None = None,
+    ) -> RunRecorder:
+        rec = EpisodeRecorder(
+            path,
+            scenario_name=scenario_name,
+            scenario_source=scenario_source,
+            overrides=overrides,
+            seed=seed,
+            agent=agent,
+            scenario_file=scenario_file,
+            options=options,
+        )
+        return cls(rec, start)
+
+    def camera(self, now_s: float, frame: RgbdFrame) -> None:
+        self.recorder.record_frame(now_s, frame)
+
+    def control(self, now_s: float, sim: Any, pose: Any, action: Any, agent: Any) -> None:
+        truth = sim.true_pose()
+        odom = getattr(pose, "pose", None)
+        self.recorder.record_pose(now_s, truth, odom if isinstance(odom, Pose2D) else None)
+        self._samples += 1
+        self._last = truth
+        self._agent_extras(now_s, agent)
+
+    def _agent_extras(self, now_s: float, agent: Any) -> None:
+        drain = getattr(agent, "drain_events", None)
+        if callable(drain):
+            for event, data in drain():
+                self.recorder.record_event(now_s, str(event), data)
+        snapshot = getattr(agent, "plan_snapshot", None)
+        if callable(snapshot):
+            plan = snapshot()
+            if isinstance(plan, PlanSnapshot) and plan != self._plan:
+                self._plan = plan
+                self.recorder.record_plan(now_s, plan)
+        occupancy = getattr(agent, "occupancy_map", None)
+        if callable(occupancy) and self.recorder._gates[TOPIC_MAP].due(now_s):
+            got = occupancy()
+            if got is not None:
+                self.recorder.record_map(now_s, got[0], got[1], force=True)
+
+    def finish(self, result: Any, trace: Any) -> None:
+        path = list(getattr(trace, "path_xy", []))
+        stamps = list(getattr(trace, "stamps_s", []))
+        for i in range(self._samples, min(len(path), len(stamps))):
+            x, y = path[i]
+            self.recorder.record_pose(stamps[i], Pose2D(float(x), float(y), self._last.yaw))
+        end_s = stamps[-1] if stamps else 0.0
+        data = result.to_json_dict() if hasattr(result, "to_json_dict") else dict(result)
+        self.recorder.record_stop(
+            end_s,
+            str(getattr(trace, "stop_reason", data.get("stop_reason", "stopped"))),
+            agent_stopped=bool(getattr(trace, "agent_stopped", False)),
+            collisions=int(data.get("collisions", 0)),
+        )
+        self.recorder.close(data)
 
 
 _STATUS_RGBA = {
@@ -925,6 +1031,7 @@ __all__ = [
     "PlanSnapshot",
     "PlanWaypoint",
     "RecorderOptions",
+    "RunRecorder",
     "depth_to_mm",
     "occupancy_values",
 ]

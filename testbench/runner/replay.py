@@ -35,7 +35,6 @@ from testbench.runner.recorder import (
 if TYPE_CHECKING:
     from testbench.report.topdown import TopdownData
     from testbench.scenario import Scenario
-    from testbench.world.ground_truth import GroundTruth
     from testbench.world.layout import Layout
 
 log = logging.getLogger(__name__)
@@ -69,6 +68,8 @@ class Recording:
     collision_xy: tuple[tuple[float, float], ...]
     stop_reason: str | None
     stop_t_s: float | None
+    stop_by_agent: bool | None  # None: no /eval/stop (the run died before it ended)
+    collisions_total: int | None  # the run's own count, when it gave one
     plans: tuple[tuple[float, PlanSnapshot], ...]
     result: dict[str, Any] | None
     message_counts: dict[str, int] = field(default_factory=dict)
@@ -87,7 +88,16 @@ class Recording:
 
     @property
     def agent_stopped(self) -> bool:
+        if self.stop_by_agent is not None:
+            return self.stop_by_agent
         return self.stop_reason in AGENT_STOPS
+
+    @property
+    def collisions(self) -> int:
+        """The run's collision count, else the number of recorded collision events."""
+        if self.collisions_total is not None:
+            return self.collisions_total
+        return len(self.collision_times_s)
 
     def final_plan(self) -> PlanSnapshot | None:
         """The last plan snapshot, its points moved into map using map -> odom at that time."""
@@ -162,7 +172,7 @@ def read_recording(path: Path | str) -> Recording:
     collisions: list[float] = []
     collision_xy: list[tuple[float, float]] = []
     plans: list[tuple[float, PlanSnapshot]] = []
-    stop: tuple[float, str] | None = None
+    stop: dict[str, Any] | None = None
     complete = True
     with path.open("rb") as handle:
         try:
@@ -181,8 +191,7 @@ def read_recording(path: Path | str) -> Recording:
                         body = json.loads(record.data)
                         plans.append((float(body["t_s"]), PlanSnapshot.from_json_dict(body)))
                     elif topic == TOPIC_EVAL_STOP:
-                        body = json.loads(record.data)
-                        stop = (float(body["t_s"]), str(body["reason"]))
+                        stop = json.loads(record.data)
                 elif isinstance(record, Channel):
                     channels[record.id] = (record.topic, record.schema_id)
                 elif isinstance(record, Schema):
@@ -217,8 +226,12 @@ def read_recording(path: Path | str) -> Recording:
         poses=tuple(poses),
         collision_times_s=tuple(collisions),
         collision_xy=tuple(collision_xy),
-        stop_reason=stop[1] if stop else None,
-        stop_t_s=stop[0] if stop else None,
+        stop_reason=str(stop["reason"]) if stop else None,
+        stop_t_s=float(stop["t_s"]) if stop else None,
+        stop_by_agent=bool(stop["agent_stopped"]) if stop and "agent_stopped" in stop else None,
+        collisions_total=(
+            int(stop["collisions"]) if stop and stop.get("collisions") is not None else None
+        ),
         plans=tuple(plans),
         result=result,
         message_counts=counts,
@@ -301,75 +314,37 @@ def recompute_metrics(recording: Recording, truth: EpisodeTruth) -> EpisodeMetri
         truth.shortest_path_m,
         truth.success_radius_m,
         recording.agent_stopped,
-        len(recording.collision_times_s),
+        recording.collisions,
     )
 
 
-def goal_distance_function(truth_grid: GroundTruth, goal_xy: tuple[float, float]) -> GoalDistance:
-    """Points (N, 2) -> geodesic distance (m) to goal_xy on the ground-truth grid.
-
-    A point inside the inflated obstacles (the robot brushing a wall) is measured from the
-    nearest free cell, plus the straight step to it; outside the grid or unreachable: inf.
-    """
-    from scipy import ndimage
-
-    field_m = truth_grid.distance_field(goal_xy)
-    frame = truth_grid.frame
-    goal_cell = truth_grid.snap(goal_xy)
-    assert goal_cell is not None  # distance_field raised otherwise
-    gc = frame.to_xy(np.array(goal_cell))
-    goal_offset_m = math.hypot(gc[0] - goal_xy[0], gc[1] - goal_xy[1])
-    _, (near_r, near_c) = ndimage.distance_transform_edt(truth_grid.blocked, return_indices=True)
-
-    def distance(points_xy: FloatArray) -> FloatArray:
-        p = np.asarray(points_xy, dtype=float).reshape(-1, 2)
-        cells = frame.to_cell(p)
-        inside = frame.inside(cells)
-        out = np.full(len(p), np.inf)
-        r, c = cells[inside, 0], cells[inside, 1]
-        fr, fc = near_r[r, c], near_c[r, c]
-        centres = frame.to_xy(np.stack([fr, fc], axis=-1))
-        out[inside] = field_m[fr, fc] + np.linalg.norm(p[inside] - centres, axis=1) + goal_offset_m
-        return out
-
-    return distance
-
-
-def episode_truth(scenario: Scenario) -> EpisodeTruth:
-    """The ground truth a scenario's episode is measured against (method.md section 8): the
-    5 cm grid inflated by the robot's footprint, the geodesic distance to the goal, the
-    geodesic shortest path length from the start, and the scenario's reference path (default:
-    the geodesic shortest path)."""
+def episode_truth(scenario: Scenario, seed: int | None = None) -> EpisodeTruth:
+    """The ground truth a scenario's episode is measured against, built exactly as the episode
+    runner builds it (testbench.runner.context.build_context), so replayed metrics equal the
+    run's: the 5 cm grid inflated by the robot's footprint, the geodesic distance to the goal,
+    the geodesic shortest path length and the reference path."""
     from testbench.robot_model import find_robot
-    from testbench.world.ground_truth import ground_truth
-    from testbench.world.layout import build_layout
+    from testbench.runner.context import build_context
 
     if scenario.world is None:
         raise BadInputError(
             f"scenario '{scenario.name}' has no world: there is no ground truth to measure against"
         )
-    layout = build_layout(scenario.world)
     robot = find_robot(scenario.robot.model)
-    grid = ground_truth(layout, robot.geometry.footprint_radius_m)
-    start_xy = (float(scenario.robot.start.at[0]), float(scenario.robot.start.at[1]))
-    goal_xy = (float(scenario.goal.at[0]), float(scenario.goal.at[1]))
-    if scenario.reference_path is not None:
-        reference = np.array([[float(p[0]), float(p[1])] for p in scenario.reference_path])
-    else:
-        reference = np.array(grid.shortest_path(start_xy, goal_xy), dtype=float).reshape(-1, 2)
-    if len(reference) == 0:
+    ctx = build_context(scenario, robot, scenario.seed if seed is None else seed)
+    if len(ctx.reference_path_xy) == 0:
         raise BadInputError(
             f"scenario '{scenario.name}': the goal cannot be reached from the start"
         )
     return EpisodeTruth(
-        goal_distance=goal_distance_function(grid, goal_xy),
-        reference_xy=reference,
-        shortest_path_m=grid.geodesic_distance(start_xy, goal_xy),
+        goal_distance=ctx.goal_distance,
+        reference_xy=np.asarray(ctx.reference_path_xy, dtype=float),
+        shortest_path_m=float(ctx.shortest_path_m),
         success_radius_m=float(scenario.goal.radius),
-        goal_xy=goal_xy,
-        start=Pose2D(start_xy[0], start_xy[1], math.radians(float(scenario.robot.start.yaw))),
+        goal_xy=(float(ctx.goal_xy[0]), float(ctx.goal_xy[1])),
+        start=ctx.start,
         scenario_name=scenario.name,
-        layout=layout,
+        layout=ctx.layout,
         instruction=" ".join(scenario.instruction.split()),
         robot_radius_m=robot.geometry.footprint_radius_m,
     )
@@ -383,7 +358,7 @@ def truth_from_recording(recording: Recording) -> EpisodeTruth:
     scenario = parse_scenario(
         recording.scenario_source, f"{recording.path}:{name}", list(recording.overrides)
     )
-    return episode_truth(scenario)
+    return episode_truth(scenario, recording.seed)
 
 
 def replay_result(

@@ -138,3 +138,15 @@ def test_a_truncated_recording_is_read_up_to_its_end(
     rec = read_recording(cut)
     assert not rec.complete
     assert len(rec.poses) > 0 and rec.scenario_source == SCENARIO_YAML
+
+
+def test_the_runs_own_stop_flag_and_collision_count_win(tmp_path: Path) -> None:
+    path = tmp_path / "run.mcap"
+    with EpisodeRecorder(path, scenario_name="s", scenario_source=SCENARIO_YAML) as rec:
+        rec.record_pose(0.0, Pose2D(15.9, 5.5, 0.0))
+        rec.record_collision(0.0)
+        rec.record_stop(0.05, "stopped", agent_stopped=False, collisions=4)
+    recording = read_recording(path)
+    metrics = recompute_metrics(recording, _euclidean_truth())
+    assert metrics.collisions == 4
+    assert metrics.osr and not metrics.success  # inside the radius, but not the agent's stop
