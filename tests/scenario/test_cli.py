@@ -21,6 +21,11 @@ def run_testbench(*args: str) -> subprocess.CompletedProcess[str]:
     )
 
 
+def problem_lines(stderr: str, directory: Path) -> list[str]:
+    """The lines naming our files (libraries imported by other commands may print banners)."""
+    return [line for line in stderr.splitlines() if line.startswith(str(directory))]
+
+
 def test_every_starter_scenario_validates() -> None:
     files = sorted(str(p) for p in SCENARIOS_DIR.glob("*.yaml"))
     assert len(files) >= 4
@@ -48,7 +53,7 @@ def test_bad_files_exit_2_with_file_line_and_no_traceback(tmp_path: Path, valid_
     assert out.returncode == 2
     assert "Traceback" not in out.stderr
     assert out.stdout.splitlines() == [f"{good}: ok"]
-    errors = out.stderr.splitlines()
+    errors = problem_lines(out.stderr, tmp_path)
     assert errors[0].startswith(f"{syntax}:24: YAML syntax error")
     assert errors[1] == (
         f"{unknown}:15: unknown key 'colour' in world.objects.2 (did you mean 'color'?)"
@@ -61,9 +66,9 @@ def test_bad_set_on_the_command_line(tmp_path: Path, valid_text: str) -> None:
     good.write_text(valid_text)
     out = run_testbench("validate", str(good), "--set", "goal.radius=abc")
     assert out.returncode == 2 and "Traceback" not in out.stderr
-    assert out.stderr.strip() == (
+    assert problem_lines(out.stderr, tmp_path) == [
         f"{good}: --set goal.radius=abc: goal.radius: expected a number, got 'abc'"
-    )
+    ]
 
 
 def test_schema_is_json_schema_of_the_format() -> None:
