@@ -53,6 +53,7 @@ class SimPoseSensor:
     ) -> None:
         self.model = model
         self.settings = settings
+        self.start = start  # the odom frame's origin in the world frame
         self._start_inv = start.inverse()
         self._faults = faults
         self._rng = faults.rng("pose")
