@@ -4,8 +4,9 @@ No objective (paper): candidates are filtered by label, by distance from the sta
 (r_max, as waypoints) and by min(c) >= 0 for every constraint from the node's parents, then
 ordered by constraint score (sum of sum(c)), agreement with the stage's direction (what ranks
 the type 4 searches of near/pass/weave objects), detection confidence and sightings.
-An ordinal ("the second door") sorts the survivors by distance along the stage's direction
-and puts the n-th first; with fewer than n survivors the n-th is not seen yet: no solution.
+An ordinal ("the second door") sorts the node's candidates (label and range, before the
+constraints) by signed distance along the stage's direction and puts the n-th first, if it
+satisfies the constraints; with fewer than n candidates the n-th is not seen yet: no solution.
 """
 
 from __future__ import annotations
@@ -115,12 +116,12 @@ def solve_object(
         key=lambda i: (-score[i], -alignment[i], -pool[i].confidence, -pool[i].sightings),
     )
     if ordinal is not None:
-        if len(ranked) < ordinal:
-            log.info("%s: ordinal %d asked, %d candidates seen", name, ordinal, len(ranked))
+        in_range = np.flatnonzero(np.hypot(offset[:, 0], offset[:, 1]) <= config.r_max_m)
+        if len(in_range) < ordinal:
+            log.info("%s: ordinal %d asked, %d candidates seen", name, ordinal, len(in_range))
             return []
-        by_distance = sorted(ranked, key=lambda i: along[i])
-        nth = by_distance[ordinal - 1]
-        ranked = [nth] + [i for i in ranked if i != nth]
+        nth = int(sorted(in_range.tolist(), key=lambda i: along[i])[ordinal - 1])
+        ranked = ([nth] if ok[nth] else []) + [i for i in ranked if i != nth]
     return [
         ObjectSolution(pool[i], float(score[i]), float(alignment[i]))
         for i in ranked[: config.max_solutions]

@@ -233,6 +233,14 @@ def test_ordinal_puts_the_nth_along_the_direction_first() -> None:
     sols = solve_object("door", _search(), doors, (0.0, 0.0), CFG, direction_rad=0.0, ordinal=2)
     assert sols[0].candidate.instance_id == "d3"
     assert solve_object("door", _search(), doors, (0, 0), CFG, direction_rad=0.0, ordinal=4) == []
+    # Counting starts behind the stage's start (the instruction counts from its beginning),
+    # but the n-th must still satisfy the constraints to come first.
+    behind = [ObjectCandidate((-1.0, 0.0), "door", 0.5, 1, "back"), *doors]
+    sols = solve_object("door", _search(), behind, (0, 0), CFG, direction_rad=0.0, ordinal=2)
+    assert sols[0].candidate.instance_id == "d1"
+    sols = solve_object("door", _search(), behind, (0, 0), CFG, direction_rad=0.0, ordinal=1)
+    assert "back" not in [s.candidate.instance_id for s in sols]
+    assert sols[0].candidate.instance_id == "d5"  # no promotion: the usual order
 
 
 def test_no_candidates_gives_no_solution() -> None:

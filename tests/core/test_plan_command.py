@@ -1,0 +1,70 @@
+"""`testbench plan`: the JSON contract, exit statuses, plan.png, --graph and bad input."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from testbench.cli import main
+from tests.conftest import SCENARIOS_DIR
+
+CORRIDOR = SCENARIOS_DIR / "corridor.yaml"
+HALL = SCENARIOS_DIR / "hall.yaml"
+KEYS = {"graph", "order", "waypoints", "final", "goal_distance", "success", "tree"}
+
+
+def _plan(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, dict]:
+    status = main(["plan", *argv, "--json"])
+    out = capsys.readouterr().out
+    return status, json.loads(out) if out.strip() else {}
+
+
+@pytest.mark.skipif(not CORRIDOR.exists(), reason="scenario library not present")
+def test_json_contract_and_picture(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from testbench.scenario import load_scenario
+
+    status, data = _plan(capsys, str(CORRIDOR), "--out", str(tmp_path))
+    assert set(data) >= KEYS
+    assert data["final"] == data["waypoints"][-1]
+    assert data["order"][0] == "w0" and data["order"][-1].startswith("w")
+    scenario = load_scenario(CORRIDOR)
+    assert data["waypoints"][0] == pytest.approx(list(scenario.robot.start.at))
+    expected = scenario.ground_truth().geodesic_distance(data["final"], scenario.goal.at)
+    assert data["goal_distance"] == pytest.approx(expected, abs=1e-3)
+    assert data["goal_distance_kind"] == "geodesic"
+    assert data["success"] == (data["goal_distance"] <= scenario.goal.radius)
+    assert status == (0 if data["success"] else 1)
+    events = [e["kind"] for e in data["tree"]["events"]]
+    assert events[-1] == "done" and "advance" in events
+    png = (tmp_path / "plan.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 20_000
+
+
+@pytest.mark.skipif(not HALL.exists(), reason="scenario library not present")
+def test_graph_file_is_used_and_a_miss_exits_1(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    graph = tmp_path / "g.json"
+    graph.write_text(json.dumps({"stage 1": {"waypoint position": "back", "connected nodes": []}}))
+    status, data = _plan(capsys, str(HALL), "--graph", str(graph), "--out", str(tmp_path))
+    assert status == 1 and data["success"] is False
+    assert data["order"] == ["w0", "w1"]
+    assert data["graph"] == {"stage 1": {"waypoint position": "back", "connected nodes": []}}
+    start = (1.0, 2.0)
+    # Stage "back" from yaw 0: the only waypoint lies behind the start (the hall's west end).
+    assert data["final"][0] < start[0] and math.dist(data["final"], start) < 1.5
+    assert (tmp_path / "plan.png").exists()
+
+
+@pytest.mark.skipif(not HALL.exists(), reason="scenario library not present")
+def test_bad_input_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"stage 1": {"waypoint position": "sideways"}}')
+    assert main(["plan", str(HALL), "--graph", str(bad), "--out", str(tmp_path)]) == 2
+    assert "sideways" in capsys.readouterr().err
+    assert main(["plan", str(HALL), "--graph", str(tmp_path / "missing.json")]) == 2
+    assert main(["plan", str(tmp_path / "missing.yaml")]) == 2
+    assert not (tmp_path / "plan.png").exists()
