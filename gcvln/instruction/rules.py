@@ -94,6 +94,8 @@ _ACTION_FOLLOWERS = (
 _PREPOSITIONS_BY_FIRST: dict[str, list[tuple[tuple[str, ...], Relation]]] = {}
 for _words, _rel in sorted(lx.PREPOSITIONS, key=lambda p: -len(p[0])):
     _PREPOSITIONS_BY_FIRST.setdefault(_words[0], []).append((_words, _rel))
+# Vague place nouns that name a place once modified ("the dining area", "the open space").
+_PLACE_HEADS = {"area", "space", "spot", "section", "level", "floor", "corner", "side"}
 _UNIT_NOT_OBJECT = set(lx.UNIT_TO_M) - {"step", "steps"}
 _PERCEIVE_VERBS = {"see", "notice", "spot", "look"}
 _LOCATIVE_PREPS = {"at", "by", "near", "beside", "next", "before", "in", "on", "after"}
@@ -420,10 +422,17 @@ class _ClauseReader:
     # -- pieces -------------------------------------------------------------------------------
 
     def _in_noun_context(self, i: int) -> bool:
+        """An ambiguous word ("exit", "stand") after a determiner or preposition is a noun."""
         prev = self.at(i - 1)
+        nxt = self.at(i + 1)
+        after_preposition = prev in lx.PREPOSITION_WORDS and (
+            prev != "to" or nxt not in lx.DETERMINERS
+        )
         return (
             prev in lx.DETERMINERS
             or prev in lx.ORDINALS
+            or (after_preposition and nxt not in lx.DETERMINERS)
+            or nxt == "of"
             or (bool(self.c.nodes) and self.c.nodes[-1].end == i)
         )
 
@@ -555,7 +564,7 @@ class _ClauseReader:
         return j
 
     def _object(self, i: int, rel: Relation | None, role: str) -> int:
-        phrase = _noun_phrase(self.t, i)
+        phrase = _noun_phrase(self.t, i, start_is_noun=self.t[i] in lx.AMBIGUOUS_VERBS)
         if phrase.end <= i:
             return i + 1
         if phrase.name is None:
@@ -596,8 +605,11 @@ def _is_content(word: str) -> bool:
     )
 
 
-def _noun_phrase(t: list[str], i: int) -> _Phrase:
-    """Determiners, ordinal and count, modifiers and head; "X of Y" keeps Y after a part noun."""
+def _noun_phrase(t: list[str], i: int, start_is_noun: bool = False) -> _Phrase:
+    """Determiners, ordinal and count, modifiers and head; "X of Y" keeps Y after a part noun.
+
+    start_is_noun: the caller already knows the first word is a noun ("near exit sign").
+    """
     n = len(t)
     j = i
     ordinal: int | None = None
@@ -655,18 +667,27 @@ def _noun_phrase(t: list[str], i: int) -> _Phrase:
                 or not nxt.isalpha()
             )
             if w in lx.AMBIGUOUS_VERBS:
-                # "the steps", "the tv stand": a noun unless an action clearly follows
+                # "the steps", "the tv stand", "end of": a noun unless an action clearly follows
                 acts = nxt in lx.DETERMINERS or nxt in lx.PREPOSITION_WORDS or nxt in _ALL_VERBS
-                if not (det_seen or words) or (words and acts):
+                if nxt == "of":
+                    acts = False
+                elif not (det_seen or words) and not start_is_noun:
+                    break
+                if words and acts:
                     break
             elif words or not det_seen or follower_breaks:
                 break
         words.append(w)
         j += 1
-    while words and words[-1] in lx.NON_OBJECTS:
+    while (
+        words and words[-1] in lx.NON_OBJECTS and not (len(words) > 1 and words[-1] in _PLACE_HEADS)
+    ):
         words.pop()
     words = [w for w in words if len(w) > 1 or w.isdigit()]
-    if not words or words[-1] in lx.NON_OBJECTS or words[-1] in _UNIT_NOT_OBJECT:
+    vague = (
+        words and words[-1] in lx.NON_OBJECTS and not (len(words) > 1 and words[-1] in _PLACE_HEADS)
+    )
+    if not words or vague or words[-1] in _UNIT_NOT_OBJECT:
         return _Phrase(None, ordinal, count, False, False, max(j, i + 1))
     words = words[-3:]
     name = " ".join(words)

@@ -279,3 +279,26 @@ def test_missing_httpx_names_the_extra(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setitem(sys.modules, "httpx", None)
     with pytest.raises(MissingDependencyError, match=r"pip install 'gcvln-testbench\[llm\]'"):
         LlmDecomposer(LlmConfig(base_url="http://127.0.0.1:1/v1", model="m"))
+
+
+def test_cli_uses_the_llm_from_the_environment(
+    server: tuple[str, Script],
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    from testbench.cli import main
+
+    url, script = server
+    script.replies = [("reply", f"<think>easy</think>```json\n{GOOD_TEXT}\n```")]
+    monkeypatch.setenv("GCVLN_LLM_BASE_URL", url)
+    monkeypatch.setenv("GCVLN_LLM_MODEL", "cli-model")
+    monkeypatch.setenv("GCVLN_LLM_API_KEY", API_KEY)
+    monkeypatch.setenv("GCVLN_LLM_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setenv("NO_PROXY", "127.0.0.1")
+    code = main(["decompose", "Go through the door.", "--decomposer", "llm"])
+    out = capsys.readouterr()
+    assert code == 0
+    assert json.loads(out.out)["graph"] == GOOD
+    assert API_KEY not in out.out + out.err
+    assert script.requests[0]["model"] == "cli-model"

@@ -382,3 +382,17 @@ def test_deterministic_and_round_trips() -> None:
     assert first.dumps() == second.dumps()
     assert InstructionGraph.from_json(first.dumps()) == first
     assert make_decomposer("rules").decompose(text) == first
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("Exit the bedroom and stand by the tv stand.", ["bedroom", "tv stand"]),
+        ("Walk ahead and wait near exit sign.", ["exit sign"]),
+        ("Walk into the sitting area.", ["sitting area"]),
+        ("Go past the two light switches.", ["light switches"]),
+        ("Walk to the end of hall.", ["hall"]),
+    ],
+)
+def test_verb_like_nouns(text: str, expected: list[str]) -> None:
+    assert graph(text).object_names == expected
