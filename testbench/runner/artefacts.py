@@ -1,4 +1,9 @@
-"""The files a run leaves behind: result.json, run.mcap (unless --no-record), topdown.png."""
+"""The files a run leaves behind: result.json, run.mcap (unless --no-record), topdown.png.
+
+The recording adapter moves what the runner sees each control step (ground-truth and odometry
+poses, camera frames, collisions, bus frames) and what the agent exposes (decision events,
+its map, object instances and plan, when it offers those views) into the episode recorder.
+"""
 
 from __future__ import annotations
 
@@ -7,6 +12,9 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
+from gcvln.types import Pose2D, PoseStamped, RgbdFrame
 from testbench.runner.context import EpisodeContext
 from testbench.runner.episode import EpisodeTrace, RunOptions
 from testbench.runner.result import Result
@@ -14,6 +22,83 @@ from testbench.scenario import Scenario
 from testbench.sim.simulation import Simulation
 
 log = logging.getLogger(__name__)
+
+AGENT_VIEW_PERIOD_S = 1.0  # plan and objects snapshots; the map is thinned by the recorder
+
+
+class EpisodeRecording:
+    """Feeds one episode into an EpisodeRecorder (the runner calls camera/control/finish)."""
+
+    def __init__(self, recorder: Any, sim: Simulation, base: Any, start: Pose2D) -> None:
+        self.recorder = recorder
+        self.sim = sim
+        self.base = base
+        self._collisions = 0
+        self._next_view_s = 0.0
+        self._samples = 1
+        self._last = start
+        self.plan: Any = None
+        recorder.record_pose(0.0, start, Pose2D())  # the trace starts at the start pose
+
+    def camera(self, t_s: float, frame: RgbdFrame) -> None:
+        self.recorder.record_frame(t_s, frame)
+
+    def control(
+        self, t_s: float, sim: Simulation, pose: PoseStamped | None, action: Any, agent: Any
+    ) -> None:
+        rec = self.recorder
+        true_pose = sim.true_pose()
+        rec.record_pose(t_s, true_pose, pose.pose if pose is not None else None)
+        self._samples += 1
+        self._last = true_pose
+        while self._collisions < sim.collisions:
+            self._collisions += 1
+            rec.record_collision(t_s, at=true_pose)
+        frames = self.base.drain_frames()
+        if frames:
+            rec.record_base_frames(frames)
+        drain = getattr(agent, "drain_events", None)
+        if drain is not None:
+            for event in drain():
+                data = {k: v for k, v in event.items() if k not in ("kind", "t_s", "level")}
+                rec.record_event(
+                    float(event.get("t_s", t_s)),
+                    str(event.get("kind", "event")),
+                    data,
+                    level=str(event.get("level", "info")),
+                )
+        if t_s >= self._next_view_s:
+            self._next_view_s = t_s + AGENT_VIEW_PERIOD_S
+            self._record_views(t_s, agent)
+
+    def _record_views(self, t_s: float, agent: Any) -> None:
+        from testbench.runner.agent_views import map_of, objects_of, plan_of
+
+        grid = map_of(agent)
+        if grid is not None:
+            self.recorder.record_map(t_s, grid[0], grid[1])
+        objects = objects_of(agent)
+        if objects is not None:
+            self.recorder.record_objects(t_s, objects)
+        plan = plan_of(agent)
+        if plan is not None:
+            self.plan = plan
+            self.recorder.record_plan(t_s, plan)
+
+    def finish(self, result: Result, trace: EpisodeTrace) -> None:
+        # A run that ended between taking a sample and the agent's step (a fault) still
+        # records every trace sample, so replay measures exactly the path the run measured.
+        for i in range(self._samples, min(len(trace.path_xy), len(trace.stamps_s))):
+            x, y = trace.path_xy[i]
+            self.recorder.record_pose(trace.stamps_s[i], Pose2D(x, y, self._last.yaw))
+        t_end = trace.stamps_s[-1] if trace.stamps_s else 0.0
+        self.recorder.record_stop(
+            t_end,
+            result.stop_reason,
+            agent_stopped=trace.agent_stopped,
+            collisions=result.collisions,
+        )
+        self.recorder.close(result.to_json_dict())
 
 
 class ArtefactWriter:
@@ -34,9 +119,76 @@ class ArtefactWriter:
         self.overrides = list(overrides)
         self.options = options
         self.record = record
+        self.recording: EpisodeRecording | None = None
+        self.agent: Any = None
 
-    def recorder_factory(self, ctx: EpisodeContext, sim: Simulation) -> Any:
-        return None
+    def recorder_factory(self, ctx: EpisodeContext, sim: Simulation, base: Any, agent: Any) -> Any:
+        self.agent = agent
+        if not self.record:
+            return None
+        from testbench.runner.recorder import EpisodeRecorder
+
+        source = self.source_text
+        if source is None:
+            path = getattr(self.scenario, "_source_path", None)
+            source = Path(path).read_text(encoding="utf-8") if path else ""
+        recorder = EpisodeRecorder(
+            self.out_dir / "run.mcap",
+            scenario_name=self.scenario.name,
+            scenario_source=source,
+            overrides=self.overrides,
+            seed=ctx.seed,
+            agent=self.scenario.agent.kind,
+            scenario_file=str(getattr(self.scenario, "_source_path", "") or ""),
+        )
+        self.recording = EpisodeRecording(recorder, sim, base, ctx.start)
+        return self.recording
 
     def finish(self, result: Result, trace: EpisodeTrace, ctx: EpisodeContext) -> None:
         result.write(self.out_dir / "result.json")
+        try:
+            self._draw(result, trace, ctx)
+        except Exception:  # a picture must never cost the user the run's result
+            log.exception("could not draw topdown.png")
+
+    def _draw(self, result: Result, trace: EpisodeTrace, ctx: EpisodeContext) -> None:
+        from testbench.report.topdown import Outcome, TopdownData, draw_topdown
+        from testbench.runner.agent_views import plan_of
+        from testbench.runner.replay import plan_in_map
+
+        plan = plan_of(self.agent) if self.agent is not None else None
+        if plan is not None:
+            plan = plan_in_map(plan, _map_from_odom(ctx))
+        robot_radius = ctx.truth.footprint_radius_m
+        data = TopdownData(
+            scenario=self.scenario.name,
+            agent=self.scenario.agent.kind,
+            layout=ctx.layout,
+            start=ctx.start,
+            goal_xy=(float(ctx.goal_xy[0]), float(ctx.goal_xy[1])),
+            goal_radius_m=self.scenario.goal.radius,
+            reference_xy=np.asarray(ctx.reference_path_xy, dtype=float),
+            path_xy=np.asarray(trace.path_xy, dtype=float),
+            plan=plan,
+            collisions_xy=(),
+            outcome=Outcome(
+                success=result.success,
+                ne=result.ne if np.isfinite(result.ne) else None,
+                spl=result.spl,
+                stop_reason=result.stop_reason,
+                osr=result.osr,
+                ndtw=result.ndtw,
+                path_length=result.path_length,
+                collisions=result.collisions,
+            ),
+            instruction=" ".join(self.scenario.instruction.split()),
+            robot_radius_m=robot_radius,
+        )
+        draw_topdown(data, self.out_dir / "topdown.png")
+
+
+def _map_from_odom(ctx: EpisodeContext) -> Any:
+    """4x4 map <- odom: the odom frame is the start pose (drift is not known to the plan)."""
+    from testbench.runner.recorder import pose2d_matrix
+
+    return pose2d_matrix(ctx.start)

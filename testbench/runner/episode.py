@@ -85,7 +85,7 @@ def run_episode(
     scenario: Scenario,
     options: RunOptions | None = None,
     progress: Callable[[Progress], None] | None = None,
-    recorder_factory: Callable[[EpisodeContext, Simulation], Any] | None = None,
+    recorder_factory: Callable[[EpisodeContext, Simulation, Any, Any], Any] | None = None,
 ) -> tuple[Result, EpisodeTrace, EpisodeContext]:
     """Run one scenario to its end and return its result, trace and context."""
     options = options or RunOptions()
@@ -112,7 +112,7 @@ def run_episode(
 
         base = open_episode_base(options.base, sim, robot, ctx, seed)
         agent = build_agent(scenario, ctx, robot, config, sim)
-        recorder = recorder_factory(ctx, sim) if recorder_factory else None
+        recorder = recorder_factory(ctx, sim, base, agent) if recorder_factory else None
         try:
             _loop(scenario, sim, base, agent, ctx, config, options, trace, progress, recorder)
         finally:

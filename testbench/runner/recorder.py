@@ -904,95 +904,6 @@ class EpisodeRecorder:
         self.counts.add(topic)
 
 
-class RunRecorder:
-    """The episode runner's recorder hook (run_episode's recorder_factory returns one).
-
-    camera(now_s, frame) per camera frame; control(now_s, sim, pose, action, agent) per
-    control step (ground truth from sim.true_pose(), odometry from the pose reading);
-    finish(result, trace) at the end. Trace samples the hook has not seen (a step that ended
-    before control was called) are appended from the trace, so replay sees exactly the path
-    the metrics were computed from. Agents may offer `drain_events()` -> [(event, data)],
-    `plan_snapshot()` -> PlanSnapshot and `occupancy_map()` -> (int8 grid, GridFrame).
-    """
-
-    def __init__(self, recorder: EpisodeRecorder, start: Pose2D) -> None:
-        self.recorder = recorder
-        self._samples = 1
-        self._last = start
-        self._plan: PlanSnapshot | None = None
-        recorder.record_pose(0.0, start, Pose2D())  # the runner's path starts at the start pose
-
-    @classmethod
-    def open(
-        cls,
-        path: Path | str,
-        *,
-        scenario_name: str,
-        scenario_source: str,
-        overrides: Sequence[str],
-        seed: int,
-        agent: str,
-        start: Pose2D,
-        scenario_file: str = "",
-        options: RecorderOptions | None = None,
-    ) -> RunRecorder:
-        rec = EpisodeRecorder(
-            path,
-            scenario_name=scenario_name,
-            scenario_source=scenario_source,
-            overrides=overrides,
-            seed=seed,
-            agent=agent,
-            scenario_file=scenario_file,
-            options=options,
-        )
-        return cls(rec, start)
-
-    def camera(self, now_s: float, frame: RgbdFrame) -> None:
-        self.recorder.record_frame(now_s, frame)
-
-    def control(self, now_s: float, sim: Any, pose: Any, action: Any, agent: Any) -> None:
-        truth = sim.true_pose()
-        odom = getattr(pose, "pose", None)
-        self.recorder.record_pose(now_s, truth, odom if isinstance(odom, Pose2D) else None)
-        self._samples += 1
-        self._last = truth
-        self._agent_extras(now_s, agent)
-
-    def _agent_extras(self, now_s: float, agent: Any) -> None:
-        drain = getattr(agent, "drain_events", None)
-        if callable(drain):
-            for event, data in drain():
-                self.recorder.record_event(now_s, str(event), data)
-        snapshot = getattr(agent, "plan_snapshot", None)
-        if callable(snapshot):
-            plan = snapshot()
-            if isinstance(plan, PlanSnapshot) and plan != self._plan:
-                self._plan = plan
-                self.recorder.record_plan(now_s, plan)
-        occupancy = getattr(agent, "occupancy_map", None)
-        if callable(occupancy) and self.recorder._gates[TOPIC_MAP].due(now_s):
-            got = occupancy()
-            if got is not None:
-                self.recorder.record_map(now_s, got[0], got[1], force=True)
-
-    def finish(self, result: Any, trace: Any) -> None:
-        path = list(getattr(trace, "path_xy", []))
-        stamps = list(getattr(trace, "stamps_s", []))
-        for i in range(self._samples, min(len(path), len(stamps))):
-            x, y = path[i]
-            self.recorder.record_pose(stamps[i], Pose2D(float(x), float(y), self._last.yaw))
-        end_s = stamps[-1] if stamps else 0.0
-        data = result.to_json_dict() if hasattr(result, "to_json_dict") else dict(result)
-        self.recorder.record_stop(
-            end_s,
-            str(getattr(trace, "stop_reason", data.get("stop_reason", "stopped"))),
-            agent_stopped=bool(getattr(trace, "agent_stopped", False)),
-            collisions=int(data.get("collisions", 0)),
-        )
-        self.recorder.close(data)
-
-
 _STATUS_RGBA = {
     "planned": (1.0, 0.6, 0.0, 0.9),
     "current": (1.0, 1.0, 0.0, 1.0),
@@ -1031,7 +942,6 @@ __all__ = [
     "PlanSnapshot",
     "PlanWaypoint",
     "RecorderOptions",
-    "RunRecorder",
     "depth_to_mm",
     "occupancy_values",
 ]
