@@ -49,6 +49,36 @@ class OccupancyGrid:
         self.version = 0  # bumped whenever any cell changes, so planners know to replan
         self._inflated_cache: tuple[int, float, BoolArray] | None = None
 
+    @classmethod
+    def from_masks(
+        cls,
+        frame: GridFrame,
+        occupied: BoolArray,
+        explored: BoolArray | None = None,
+        params: OccupancyParams | None = None,
+    ) -> OccupancyGrid:
+        """A grid with known cells: `occupied` ones, the rest of `explored` (default all) free."""
+        if occupied.shape != frame.shape:
+            raise ValueError(
+                f"occupied mask {occupied.shape} does not match the grid {frame.shape}"
+            )
+        grid = cls(params or OccupancyParams(cell_m=frame.cell_m))
+        p = grid.params
+        grid.frame = frame
+        seen = np.ones(frame.shape, dtype=bool) if explored is None else explored.copy()
+        grid._observed = seen | occupied
+        grid._logodds = np.where(
+            occupied, p.logodds_max, np.where(seen, p.logodds_min, 0.0)
+        ).astype(np.float32)
+        grid.version += 1
+        return grid
+
+    def set_occupied(self, mask: BoolArray) -> None:
+        """Force cells occupied (e.g. an obstacle the bumper found)."""
+        self._logodds[mask] = self.params.logodds_max
+        self._observed |= mask
+        self.version += 1
+
     # --- layers ---------------------------------------------------------------------------
     @property
     def occupied(self) -> BoolArray:
@@ -199,8 +229,20 @@ class OccupancyGrid:
             (center_xy[0] - radius_m, center_xy[1] - radius_m),
             (center_xy[0] + radius_m, center_xy[1] + radius_m),
         )
-        xs, ys = self.frame.cell_centres()
-        disc = (xs - center_xy[0]) ** 2 + (ys - center_xy[1]) ** 2 <= radius_m**2
-        self._logodds[disc] = np.minimum(self._logodds[disc], self.params.logodds_min)
-        self._observed |= disc
+        f = self.frame
+        lo = f.to_cell(np.array([center_xy[0] - radius_m, center_xy[1] - radius_m]))
+        hi = f.to_cell(np.array([center_xy[0] + radius_m, center_xy[1] + radius_m]))
+        r0, c0 = max(int(lo[0]), 0), max(int(lo[1]), 0)
+        r1, c1 = min(int(hi[0]) + 1, f.shape[0]), min(int(hi[1]) + 1, f.shape[1])
+        xs = f.origin_xy[0] + (np.arange(c0, c1) + 0.5) * f.cell_m
+        ys = f.origin_xy[1] + (np.arange(r0, r1) + 0.5) * f.cell_m
+        disc = (xs[None, :] - center_xy[0]) ** 2 + (ys[:, None] - center_xy[1]) ** 2 <= radius_m**2
+        window = self._logodds[r0:r1, c0:c1]
+        if (
+            np.all(window[disc] <= self.params.logodds_min)
+            and self._observed[r0:r1, c0:c1][disc].all()
+        ):
+            return  # nothing changes: keep the version, so planners do not replan for nothing
+        window[disc] = np.minimum(window[disc], self.params.logodds_min)
+        self._observed[r0:r1, c0:c1] |= disc
         self.version += 1

@@ -292,15 +292,21 @@ class FmmPlanner:
         start_snap_m: float = 1.0,
         corridor_m: float | None = 1.0,
         coarse_factor: int = 2,
+        clearance_m: float = 0.0,
+        clearance_min_speed: float = 0.3,
     ) -> None:
         """corridor_m: march the fine grid only within this distance of a path found first on a
-        grid coarser by coarse_factor (None: always march the whole fine grid)."""
+        grid coarser by coarse_factor (None: always march the whole fine grid).
+        clearance_m: cells nearer than this to a blocked cell are slower (down to
+        clearance_min_speed next to it), so paths keep off walls when there is room."""
         if unknown_cell_cost < 1.0:
             raise ValueError("unknown_cell_cost must be >= 1 (unknown space is never cheaper)")
         self.unknown_cell_cost = unknown_cell_cost
         self.start_snap_m = start_snap_m
         self.corridor_m = corridor_m
         self.coarse_factor = coarse_factor
+        self.clearance_m = clearance_m
+        self.clearance_min_speed = clearance_min_speed
 
     def _corridor(
         self,
@@ -380,6 +386,12 @@ class FmmPlanner:
         speed = None
         if unknown is not None:
             speed = np.where(unknown, 1.0 / self.unknown_cell_cost, 1.0)
+        if self.clearance_m > 0:
+            free_u8 = np.where(blocked, 0, 255).astype(np.uint8)
+            dist_m = cv2.distanceTransform(free_u8, cv2.DIST_L2, 5) * frame.cell_m
+            lo = self.clearance_min_speed
+            factor = lo + (1.0 - lo) * np.clip(dist_m / self.clearance_m, 0.0, 1.0)
+            speed = factor if speed is None else speed * factor
         start_point = frame.to_xy(np.array(start_cell))
         start_on = start_xy if start_cell == _cell_of(frame, start_xy) else tuple(start_point)
         start_on = (float(start_on[0]), float(start_on[1]))

@@ -1,0 +1,261 @@
+"""Local navigation to a goal point: plan on the live map, follow, replan, detect stuck, recover.
+
+Odom frame, metres, seconds. The navigator never moves the robot other than by commands: when it
+is stuck it backs away from the nearest obstacle and turns, then replans; after too many fruitless
+recoveries it reports FAILED and commands zero.
+"""
+
+from __future__ import annotations
+
+import enum
+import logging
+import math
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+
+from gcvln.config import AgentConfig
+from gcvln.mapping.occupancy import OccupancyGrid
+from gcvln.planning.fmm import FmmPlanner, Plan
+from gcvln.planning.follower import FollowerParams, PathFollower
+from gcvln.types import Pose2D, RobotSpec, Twist
+
+log = logging.getLogger(__name__)
+
+
+class NavStatus(str, enum.Enum):
+    IDLE = "idle"
+    DRIVING = "driving"
+    REACHED = "reached"
+    RECOVERING = "recovering"
+    UNREACHABLE = "unreachable"  # arrived at the reachable point nearest a blocked goal
+    FAILED = "failed"  # stuck after every recovery, or no passable cell near the robot
+
+
+@dataclass(frozen=True)
+class NavStep:
+    """One control step's output: the command, the navigator's state and the current plan."""
+
+    twist: Twist
+    status: NavStatus
+    plan: Plan | None
+
+
+@dataclass(frozen=True)
+class NavigatorParams:
+    """Replanning, stuck detection and recovery settings (seconds, metres, radians)."""
+
+    replan_period_s: float = 1.0
+    stuck_timeout_s: float = 6.0
+    stuck_distance_m: float = 0.1
+    stuck_rotation_rad: float = 0.3
+    backoff_s: float = 1.5
+    backoff_speed_m_s: float = 0.15
+    rotate_s: float = 2.0
+    max_recoveries: int = 3
+    deviation_replan_m: float = 0.6
+    blocked_lookahead_m: float = 2.0
+    clear_footprint_fraction: float = 0.8  # mark this much of the footprint free under the robot
+    clearance_m: float = 0.3  # paths keep this far beyond the inflation when there is room
+
+    @classmethod
+    def from_config(cls, config: AgentConfig) -> NavigatorParams:
+        return cls(replan_period_s=config.replan_period_s, stuck_timeout_s=config.stuck_timeout_s)
+
+
+class LocalNavigator:
+    """Drives to one goal at a time over an `OccupancyGrid` that keeps changing."""
+
+    def __init__(
+        self,
+        robot: RobotSpec,
+        config: AgentConfig | None = None,
+        params: NavigatorParams | None = None,
+        follower: FollowerParams | None = None,
+    ) -> None:
+        cfg = config or AgentConfig()
+        self.robot = robot
+        self.params = params or NavigatorParams.from_config(cfg)
+        fp = follower or FollowerParams(goal_tolerance_m=cfg.waypoint_tolerance_m)
+        self.follower = PathFollower(robot, fp)
+        self.planner = FmmPlanner(
+            unknown_cell_cost=cfg.unknown_cell_cost, clearance_m=self.params.clearance_m
+        )
+        self.goal_xy: tuple[float, float] | None = None
+        self.plan: Plan | None = None
+        self._plan_version = -1
+        self._plan_stamp_s = -math.inf
+        self._history: deque[tuple[float, Pose2D]] = deque()
+        self._recovery: list[tuple[float, Twist]] = []  # (end time, command) phases
+        self._recoveries = 0
+        self._failed = False
+
+    def set_goal(self, goal_xy: tuple[float, float]) -> None:
+        self.goal_xy = (float(goal_xy[0]), float(goal_xy[1]))
+        self.plan = None
+        self._history.clear()
+        self._recovery = []
+        self._recoveries = 0
+        self._failed = False
+        self.follower.reset()
+
+    def cancel(self) -> None:
+        self.goal_xy = None
+        self.plan = None
+        self._recovery = []
+
+    # ------------------------------------------------------------------------------------------
+    def _replan(self, pose: Pose2D, grid: OccupancyGrid, stamp_s: float) -> None:
+        assert self.goal_xy is not None
+        blocked = grid.inflated(self.robot.footprint_radius_m)
+        self.plan = self.planner.plan(
+            grid.frame, blocked, grid.unknown, (pose.x, pose.y), self.goal_xy
+        )
+        self._plan_version = grid.version
+        self._plan_stamp_s = stamp_s
+        self.follower.reset()
+        if self.plan is not None:
+            log.debug("planned %.2f m to %s", self.plan.length_m, self.plan.goal_xy)
+
+    def _path_blocked(self, pose: Pose2D, grid: OccupancyGrid) -> bool:
+        if self.plan is None:
+            return True
+        path = self.plan.path_xy
+        d = np.hypot(path[:, 0] - pose.x, path[:, 1] - pose.y)
+        ahead = path[(d <= self.params.blocked_lookahead_m) & (d > self.robot.footprint_radius_m)]
+        if ahead.size == 0:
+            return False
+        cells = grid.frame.to_cell(ahead)
+        cells = cells[grid.frame.inside(cells)]
+        return bool(grid.inflated(self.robot.footprint_radius_m)[cells[:, 0], cells[:, 1]].any())
+
+    def _deviation_m(self, pose: Pose2D) -> float:
+        if self.plan is None:
+            return math.inf
+        path = self.plan.path_xy
+        return float(np.hypot(path[:, 0] - pose.x, path[:, 1] - pose.y).min())
+
+    def _stuck(self, pose: Pose2D, stamp_s: float) -> bool:
+        p = self.params
+        self._history.append((stamp_s, pose))
+        while self._history and stamp_s - self._history[0][0] > p.stuck_timeout_s:
+            self._history.popleft()
+        first_s = self._history[0][0]
+        if stamp_s - first_s < 0.95 * p.stuck_timeout_s:
+            return False
+        moved = max(pose.distance_to(q) for _, q in self._history)
+        turned = max(abs(math.remainder(pose.yaw - q.yaw, 2 * math.pi)) for _, q in self._history)
+        return moved < p.stuck_distance_m and turned < p.stuck_rotation_rad
+
+    def _start_recovery(self, pose: Pose2D, grid: OccupancyGrid, stamp_s: float) -> None:
+        """Back away from the nearest obstacle (body frame), then turn toward the goal side."""
+        p = self.params
+        self._recoveries += 1
+        away = self._away_from_obstacles(pose, grid)
+        c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+        bx, by = c * away[0] + s * away[1], -s * away[0] + c * away[1]
+        if not self.robot.holonomic:
+            bx, by = (-1.0 if bx < 0.5 else 1.0), 0.0  # reverse unless the way out is ahead
+        back = Twist(p.backoff_speed_m_s * bx, p.backoff_speed_m_s * by, 0.0)
+        turn_sign = 1.0 if self._recoveries % 2 else -1.0
+        turn = Twist(0.0, 0.0, turn_sign * 0.5 * self.robot.max_angular_speed_rad_s)
+        self._recovery = [(stamp_s + p.backoff_s, back), (stamp_s + p.backoff_s + p.rotate_s, turn)]
+        self._history.clear()
+        log.info("stuck at (%.2f, %.2f): recovery %d", pose.x, pose.y, self._recoveries)
+
+    def _away_from_obstacles(self, pose: Pose2D, grid: OccupancyGrid) -> tuple[float, float]:
+        occ = grid.occupied
+        f = grid.frame
+        r = math.ceil(1.0 / f.cell_m)
+        cell = f.to_cell(np.array([pose.x, pose.y]))
+        r0, c0 = max(int(cell[0]) - r, 0), max(int(cell[1]) - r, 0)
+        rows, cols = np.nonzero(occ[r0 : int(cell[0]) + r + 1, c0 : int(cell[1]) + r + 1])
+        if rows.size == 0:
+            return (-math.cos(pose.yaw), -math.sin(pose.yaw))  # nothing seen: straight back
+        xy = f.to_xy(np.stack([rows + r0, cols + c0], axis=-1))
+        d = xy - np.array([pose.x, pose.y])
+        w = 1.0 / np.maximum(np.hypot(d[:, 0], d[:, 1]), f.cell_m) ** 2
+        v = -(d * w[:, None]).sum(axis=0)
+        n = float(np.hypot(*v))
+        return (
+            (float(v[0] / n), float(v[1] / n))
+            if n > 1e-9
+            else (-math.cos(pose.yaw), -math.sin(pose.yaw))
+        )
+
+    # ------------------------------------------------------------------------------------------
+    def step(self, pose: Pose2D, stamp_s: float, grid: OccupancyGrid) -> NavStep:
+        """One control step: the command to send now and the navigator's status."""
+        p = self.params
+        if self.goal_xy is None:
+            return NavStep(self.follower.brake(stamp_s), NavStatus.IDLE, None)
+        if self._failed:
+            return NavStep(self.follower.brake(stamp_s), NavStatus.FAILED, self.plan)
+        if self.params.clear_footprint_fraction > 0:
+            grid.mark_free_disc(
+                (pose.x, pose.y), p.clear_footprint_fraction * self.robot.footprint_radius_m
+            )
+
+        while self._recovery and stamp_s >= self._recovery[0][0]:
+            self._recovery.pop(0)
+            if not self._recovery:
+                self._replan(pose, grid, stamp_s)
+        if self._recovery:
+            return NavStep(
+                self.follower.drive(self._recovery[0][1], stamp_s), NavStatus.RECOVERING, self.plan
+            )
+
+        due = stamp_s - self._plan_stamp_s >= p.replan_period_s
+        if (
+            self.plan is None
+            or (grid.version != self._plan_version and due)
+            or self._deviation_m(pose) > p.deviation_replan_m
+            or (due and self._path_blocked(pose, grid))
+        ):
+            self._replan(pose, grid, stamp_s)
+        if self.plan is None:
+            self._failed = True
+            log.warning("no passable cell near the robot at (%.2f, %.2f)", pose.x, pose.y)
+            return NavStep(self.follower.brake(stamp_s), NavStatus.FAILED, None)
+
+        end = self.plan.goal_xy
+        tol = self.follower.params.goal_tolerance_m
+        if math.dist((pose.x, pose.y), end) <= tol:
+            status = NavStatus.REACHED
+            if self.plan.snapped and math.dist(end, self.goal_xy) > tol:
+                status = NavStatus.UNREACHABLE
+            self._history.clear()
+            return NavStep(self.follower.brake(stamp_s), status, self.plan)
+
+        if self._stuck(pose, stamp_s):
+            if self._recoveries >= p.max_recoveries:
+                self._failed = True
+                log.warning("still stuck after %d recoveries: giving up", self._recoveries)
+                return NavStep(self.follower.brake(stamp_s), NavStatus.FAILED, self.plan)
+            self._start_recovery(pose, grid, stamp_s)
+            return NavStep(
+                self.follower.drive(self._recovery[0][1], stamp_s), NavStatus.RECOVERING, self.plan
+            )
+
+        blocked = grid.inflated(self.robot.footprint_radius_m)
+        twist = self.follower.command(
+            pose, self.plan.path_xy, stamp_s, lambda a, b: _segment_clear(grid, blocked, a, b)
+        )
+        return NavStep(twist, NavStatus.DRIVING, self.plan)
+
+
+def _segment_clear(
+    grid: OccupancyGrid, blocked: np.ndarray, a: tuple[float, float], b: tuple[float, float]
+) -> bool:
+    """Whether every half-cell sample of the segment lies on a non-blocked cell. The start cell
+    is skipped: the robot may stand in an inflated cell after being pushed there."""
+    f = grid.frame
+    n = max(2, math.ceil(math.dist(a, b) / (0.5 * f.cell_m)) + 1)
+    t = np.linspace(0.0, 1.0, n)[1:, None]
+    pts = np.asarray(a) + t * (np.asarray(b) - np.asarray(a))
+    cells = f.to_cell(pts)
+    inside = f.inside(cells)
+    if not inside.all():
+        return False
+    return not bool(blocked[cells[:, 0], cells[:, 1]].any())
