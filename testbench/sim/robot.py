@@ -29,6 +29,9 @@ CONTACT_DISTANCE_M = 1e-3
 # A contact episode ends only after this long without contact, so scraping along a wall or
 # solver jitter is one collision, not one per step.
 CONTACT_RELEASE_S = 0.25
+# Hard cap on the body's speed (m/s), whatever pushes it: at 240 Hz it moves at most 12.5 mm a
+# step, well under a wall's thickness (0.1 m), so a violent push cannot tunnel through a wall.
+TUNNEL_SAFE_SPEED_M_S = 3.0
 
 
 @dataclass(frozen=True)
@@ -147,12 +150,15 @@ class SimBase:
             dvx, dvy = dvx * dv_max / dv, dvy * dv_max / dv
         dw_max = self.robot.limits.max_angular_accel_rad_s2 * self._dt
         wz = ang[2] + max(-dw_max, min(dw_max, cmd.wz - ang[2]))
+        vx_new, vy_new = lin[0] + dvx, lin[1] + dvy
+        speed = math.hypot(vx_new, vy_new)
+        if speed > TUNNEL_SAFE_SPEED_M_S:
+            vx_new *= TUNNEL_SAFE_SPEED_M_S / speed
+            vy_new *= TUNNEL_SAFE_SPEED_M_S / speed
         p.resetBasePositionAndOrientation(
             self.body, (pos[0], pos[1], 0.0), yaw_quaternion(yaw), physicsClientId=cid
         )
-        p.resetBaseVelocity(
-            self.body, (lin[0] + dvx, lin[1] + dvy, 0.0), (0.0, 0.0, wz), physicsClientId=cid
-        )
+        p.resetBaseVelocity(self.body, (vx_new, vy_new, 0.0), (0.0, 0.0, wz), physicsClientId=cid)
         fx, fy, fz = self._faults.push_force_n(now_s)
         if fx or fy or fz:
             com = (pos[0], pos[1], self.robot.mass.body_com_z_m)

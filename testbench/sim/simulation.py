@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import logging
 import math
+import os
+import sys
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from types import TracebackType
@@ -107,9 +109,14 @@ class Simulation:
         )
         self.faults = faults if isinstance(faults, FaultSchedule) else FaultSchedule(faults, seed)
         self.seed = int(seed)
+        if gui and sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
+            raise BadInputError("--gui needs a display (DISPLAY is not set); run without --gui")
         self._cid = p.connect(p.GUI if gui else p.DIRECT)
         if self._cid < 0:
-            raise BadInputError("cannot open a PyBullet GUI here (no display?); run without --gui")
+            raise BadInputError(
+                "cannot open a PyBullet GUI (only one per process, and it needs a display);"
+                " run without --gui"
+            )
         self.client_id = self._cid
         self._gui = gui
         try:

@@ -178,3 +178,25 @@ def test_rates_must_divide_the_physics_rate() -> None:
         Simulation(room_layout(), robot(), Pose2D(2, 2, 0), control_rate_hz=50.0)
     with sim(room_layout(), Pose2D(2, 2, 0), rate_hz=30.0) as s:
         assert s.camera_period_steps == 8
+
+
+def test_gui_without_a_display_is_a_clear_error(monkeypatch: pytest.MonkeyPatch) -> None:
+    from testbench.sim.simulation import Simulation
+
+    from .helpers import robot
+
+    monkeypatch.delenv("DISPLAY", raising=False)
+    with pytest.raises(BadInputError, match="needs a display"):
+        Simulation(room_layout(), robot(), Pose2D(2, 2, 0), gui=True)
+
+
+def test_bad_commands_and_violent_pushes_are_safe() -> None:
+    shove = {"type": "push", "start_s": 0.0, "duration_s": 1.0, "force": [5000, 0, 0]}
+    with sim(room_layout(6.0, 4.0), Pose2D(3.0, 2.0, 0.0), faults=[shove]) as s:
+        s.send(Twist(float("nan"), 0.0, 0.0))
+        s.step()
+        assert s.base.command == Twist()
+        s.run_for(1.5)
+        # Thrown at the wall at the speed cap: held inside the room, one collision.
+        assert s.true_pose().x < 6.0 - 0.05 - s.robot_model.geometry.body_radius_m + 0.02
+        assert s.collisions == 1
