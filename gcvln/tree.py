@@ -363,7 +363,7 @@ class NavigationTree:
                 self.current = sibling
                 self.expansions += 1
                 self._prune(sibling)
-                drive = self._drive_point(sibling)
+                drive = self.drive_point(sibling)
                 self._record(
                     "backtrack",
                     sibling.level,
@@ -378,9 +378,10 @@ class NavigationTree:
             cursor = self._nodes[cursor.parent] if cursor.parent is not None else None
         return self._finish(self.best_leaf(), "exhausted")
 
-    def _drive_point(self, node: TreeNode) -> XY:
-        """Where the robot goes for `node`: itself if a waypoint or frontier, else the deepest
-        waypoint on its path (objects are not driven to)."""
+    def drive_point(self, node: TreeNode | None = None) -> XY:
+        """Where the robot stands for `node` (default: the current branch): the node itself if
+        a waypoint or frontier, else the deepest waypoint on its path (objects are not driven
+        to). The place to search from and to measure r_max from."""
         for n in reversed(self.path(node)):
             if n.is_waypoint or n.kind is BranchKind.EXPLORATION:
                 return n.xy

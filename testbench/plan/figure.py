@@ -70,6 +70,18 @@ def draw_plan(
         zorder=0,
     )
     _draw_regions(ax, result, (x0, x1, y0, y1))
+    for room in layout.rooms:
+        ax.text(
+            room.min_xy[0] + 0.25,
+            room.max_xy[1] - 0.25,
+            room.name,
+            fontsize=8,
+            style="italic",
+            color="#555555",
+            ha="left",
+            va="top",
+            zorder=2,
+        )
     for obj in layout.all_objects:
         ax.add_patch(
             Polygon(

@@ -5,7 +5,10 @@ nodes from candidates, the navigation tree with backtracking), with ground truth
 perception: every object of the layout is a candidate (label matched by the agent's label
 matcher), rooms are candidates at their rectangle's centre, and a point is reachable when its
 cell is free on the inflated ground-truth grid and connected to the start. r_max applies as in
-a run. The goal distance is geodesic on that grid (Euclidean only if the grid has no path).
+a run, measured from where the robot stands (the deepest waypoint or frontier on the branch):
+objects farther away are not "seen", and the tree explores toward them along the stage's
+direction (frontier branches: P1 of the stage's own direction constraint), as the agent
+would. The goal distance is geodesic on that grid (Euclidean only if the grid has no path).
 World frame, metres.
 """
 
@@ -22,7 +25,9 @@ from scipy import ndimage
 from gcvln.config import AgentConfig
 from gcvln.graph import (
     BoundConstraint,
+    Constraint,
     ConstraintType,
+    EdgeRole,
     GraphConstraint,
     NodeKind,
     build_graph_constraint,
@@ -37,7 +42,7 @@ from gcvln.solver import (
     solve_object,
     waypoint_problem,
 )
-from gcvln.tree import Done, NavigationTree
+from gcvln.tree import BranchKind, Done, NavigationTree
 from testbench.errors import BadInputError
 from testbench.scenario import Scenario
 from testbench.world.ground_truth import GroundTruth
@@ -169,7 +174,8 @@ def plan_scenario(
             coords = tree.path_coords()
             node = k.node(name)
             bound = k.bind(name, coords, yaw)
-            parent = _search_origin(k, name, coords)
+            parent = tree.drive_point()
+            frontiers: list[Any] = []
             if node.kind is NodeKind.WAYPOINT:
                 problem = waypoint_problem(bound, parent, cfg, reachable, cfg.seed + calls)
                 calls += 1
@@ -191,6 +197,11 @@ def plan_scenario(
                     ordinal=ref.ordinal,
                     matcher=match,
                 )
+                if not found:
+                    frontiers = _frontiers(
+                        k, node.stage, coords, yaw, parent, cfg, reachable, cfg.seed + calls
+                    )
+                    calls += 1
             solves.append(
                 SolveRecord(
                     name,
@@ -200,11 +211,14 @@ def plan_scenario(
                     relaxed=name in unseen,
                 )
             )
-            tree.add_solutions(tree.level_to_solve, found)
+            tree.add_solutions(tree.level_to_solve, found, frontiers)
         decision = tree.next_target()
         if isinstance(decision, Done):
             break
-    waypoints = [n.xy for n in tree.path(decision.node) if n.is_waypoint]
+    # The points the robot drives through: the path's waypoints and any frontier it explored.
+    waypoints = [
+        n.xy for n in tree.path(decision.node) if n.is_waypoint or n.kind is BranchKind.EXPLORATION
+    ]
     goal = (float(scenario.goal.at[0]), float(scenario.goal.at[1]))
     distance, kind = _goal_distance(truth, waypoints[-1], goal)
     return PlanResult(
@@ -229,12 +243,38 @@ def _xy(solution: Any) -> XY:
     return (float(xy[0]), float(xy[1]))
 
 
-def _search_origin(k: GraphConstraint, name: str, coords: dict[str, XY]) -> XY:
-    """The waypoint a node is solved from (its waypoint parent; r_max is measured from it)."""
-    for parent in k.parents(name):
-        if k.node(parent).kind is NodeKind.WAYPOINT:
-            return coords[parent]
-    raise BadInputError(f"node {name} has no waypoint parent")
+def _frontiers(
+    k: GraphConstraint,
+    stage: int,
+    coords: dict[str, XY],
+    yaw: float,
+    robot_xy: XY,
+    cfg: AgentConfig,
+    reachable: Any,
+    seed: int,
+) -> list[Any]:
+    """Points to explore from when an object is not in range: the stage's direction
+    constraint (type 1, or type 4 when the direction is unknown) re-centred on the robot."""
+    direction = k.stage_direction_rad(stage, coords, yaw)
+    offset = None if direction is None else 0.0
+    ctype = ConstraintType.ANY if direction is None else ConstraintType.ANGLE
+    spec = Constraint(
+        ctype,
+        "frontier",
+        ("robot",),
+        stage,
+        EdgeRole.WAYPOINT,
+        heading_offset_deg=offset,
+        angle_tolerance_deg=cfg.angle_tolerance_deg,
+    )
+    bound = spec.bind({"robot": robot_xy}, direction or 0.0)
+    problem = waypoint_problem([bound], robot_xy, cfg, reachable, seed)
+    far = [
+        s
+        for s in make_waypoint_solver(cfg).solve(problem)
+        if math.dist(s.xy, robot_xy) > cfg.exclusion_radius_m
+    ]
+    return far[: cfg.exploration_branches]
 
 
 def _unseen_nodes(

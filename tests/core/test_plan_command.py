@@ -68,3 +68,52 @@ def test_bad_input_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
     assert main(["plan", str(HALL), "--graph", str(tmp_path / "missing.json")]) == 2
     assert main(["plan", str(tmp_path / "missing.yaml")]) == 2
     assert not (tmp_path / "plan.png").exists()
+
+
+@pytest.mark.skipif(not HALL.exists(), reason="scenario library not present")
+def test_a_node_nothing_looks_like_is_relaxed_not_fatal(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    graph = tmp_path / "g.json"
+    graph.write_text(
+        json.dumps(
+            {
+                "stage 1": {
+                    "waypoint position": "front",
+                    "connected nodes": [{"node": "door", "object position": "through"}],
+                },
+                "stage 2": {
+                    "waypoint position": "left",
+                    "connected nodes": [{"node": "globe", "object position": "near"}],
+                },
+            }
+        )
+    )
+    status, data = _plan(capsys, str(HALL), "--graph", str(graph), "--out", str(tmp_path))
+    assert data["unseen"] == ["o2.1"]
+    assert data["order"] == ["w0", "o1.1", "w1", "o2.1", "w2"]
+    assert data["tree"]["result"]["reason"] == "reached_goal"
+    # The door (x = 12) is beyond r_max from the start: the tree explores ahead first, then
+    # goes through it.
+    kinds = [e["kind"] for e in data["tree"]["events"]]
+    assert "explore" in kinds and kinds.index("explore") < kinds.index("advance")
+    assert len(data["waypoints"]) == 4  # start, frontier, w1, w2
+    assert 1.0 < data["waypoints"][1][0] < 12.0 < data["waypoints"][2][0]
+    assert status in (0, 1)
+
+
+@pytest.mark.slow
+def test_solver_bench_reports_both_solvers() -> None:
+    from testbench.bench.figures_solver import measure
+
+    figures = measure(quick=True)
+    for name in ("raster", "slsqp"):
+        assert figures[f"solver_{name}_ms_median"] > 0
+        assert figures[f"solver_{name}_ms_p95"] >= figures[f"solver_{name}_ms_median"]
+    assert figures["solver_ms_median"] == figures[f"solver_{figures['solver_default']}_ms_median"]
+    # Both solvers agree on which problems are feasible, and on the optimum within 5 %.
+    assert (
+        figures["solver_raster_solved_fraction"]
+        == figures["solver_raster_exhaustive_solved_fraction"]
+    )
+    assert abs(figures["solver_slsqp_objective_gap_mean"]) < 0.05
