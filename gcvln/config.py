@@ -55,6 +55,9 @@ class AgentConfig:
     solver: str = "raster"
     solver_seeds: int = 12
     solver_grid_m: float = 0.05
+    # Project choice: the raster solver scores a lattice this many times coarser first, then
+    # refines; 1 = exhaustive search of the solver_grid_m lattice.
+    solver_coarse_factor: int = 4
 
     # Navigation tree.
     max_expansions: int = 40

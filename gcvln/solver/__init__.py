@@ -12,11 +12,11 @@ from gcvln.solver.problem import Reachable, WaypointProblem, WaypointSolution, W
 from gcvln.solver.raster import RandomFeasibleSolver, RasterSolver
 from gcvln.solver.slsqp import SlsqpSolver
 
-SOLVERS: dict[str, Callable[[], WaypointSolver]] = {
-    "slsqp": SlsqpSolver,
-    "raster": RasterSolver,
+SOLVERS: dict[str, Callable[[AgentConfig], WaypointSolver]] = {
+    "slsqp": lambda config: SlsqpSolver(),
+    "raster": lambda config: RasterSolver(config.solver_coarse_factor),
 }
-"""config.solver -> factory. A new solver is one entry."""
+"""config.solver -> factory taking the config. A new solver is one entry."""
 
 
 def make_waypoint_solver(config: AgentConfig) -> WaypointSolver:
@@ -24,11 +24,12 @@ def make_waypoint_solver(config: AgentConfig) -> WaypointSolver:
     if config.ablation is Ablation.RANDOM_SOLVER:
         return RandomFeasibleSolver()
     try:
-        return SOLVERS[config.solver]()
+        factory = SOLVERS[config.solver]
     except KeyError:
         raise ConfigError(
             f"agent parameter 'solver': '{config.solver}' is not one of {', '.join(SOLVERS)}"
         ) from None
+    return factory(config)
 
 
 def waypoint_problem(

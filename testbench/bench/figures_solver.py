@@ -134,7 +134,7 @@ def measure(quick: bool) -> dict[str, Any]:
     lookup = _predicate(frame, reachable)
     problems = _problems(24 if quick else 120, seed=7)
     solvers: dict[str, WaypointSolver] = {
-        "raster": RasterSolver(),
+        "raster": RasterSolver(config.solver_coarse_factor),
         "raster_exhaustive": RasterSolver(coarse_factor=1),
         "slsqp": SlsqpSolver(),
     }

@@ -161,16 +161,14 @@ def _draw_regions(ax: Axes, result: PlanResult, extent: tuple[float, float, floa
     for record in result.solves:
         if record.from_tree_id not in path_ids or not record.node.startswith("w"):
             continue
-        origin = result.tree.path_coords(result.tree.nodes[record.from_tree_id])
-        parent = next((origin[p] for p in result.k.parents(record.node) if p.startswith("w")), None)
+        parent = record.origin_xy
         for c in record.constraints:
             if not c.terms:
                 continue
             ok = c.min(pts) >= 0
-            if parent is not None:
-                ok &= np.hypot(pts[:, 0] - parent[0], pts[:, 1] - parent[1]) <= (
-                    result.tree.config.r_max_m
-                )
+            ok &= np.hypot(pts[:, 0] - parent[0], pts[:, 1] - parent[1]) <= (
+                result.tree.config.r_max_m
+            )
             mask = ok.reshape(gx.shape).astype(float)
             if not mask.any():
                 continue

@@ -61,6 +61,7 @@ class SolveRecord:
     from_tree_id: int
     constraints: tuple[BoundConstraint, ...]
     solutions: tuple[XY, ...]
+    origin_xy: XY = (0.0, 0.0)  # where the robot stood: r_max is measured from here
     relaxed: bool = False
 
 
@@ -208,6 +209,7 @@ def plan_scenario(
                     tree.current.id,
                     bound,
                     tuple(_xy(s) for s in found),
+                    origin_xy=parent,
                     relaxed=name in unseen,
                 )
             )

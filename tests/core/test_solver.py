@@ -186,6 +186,8 @@ def test_solver_choice_and_bad_name() -> None:
 
     assert isinstance(make_waypoint_solver(AgentConfig(solver="slsqp")), SlsqpSolver)
     assert isinstance(make_waypoint_solver(AgentConfig(solver="raster")), RasterSolver)
+    exhaustive = make_waypoint_solver(AgentConfig(solver_coarse_factor=1))
+    assert isinstance(exhaustive, RasterSolver) and exhaustive.coarse_factor == 1
     with pytest.raises(ConfigError, match="not one of"):
         make_waypoint_solver(AgentConfig(solver="magic"))
     sols = solve_waypoint(_through_problem(), (0.0, 0.0), AgentConfig(max_solutions=2))
