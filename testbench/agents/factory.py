@@ -36,17 +36,31 @@ def build_agent(
 # The default reference path hugs obstacles at exactly the footprint radius; the reference
 # agent drives the same geodesic with this much extra clearance so it does not brush them.
 REFERENCE_CLEARANCE_MARGIN_M = 0.12
+REFERENCE_CORRIDOR_M = 0.6
 
 
 def _reference_route(scenario: Scenario, ctx: EpisodeContext, robot: RobotModel) -> FloatArray:
     """The path the reference agent drives (world frame): the scenario's own reference path,
-    or the geodesic with a clearance margin when the scenario gives none."""
+    or the same geodesic with a clearance margin, kept within a corridor around it (so it
+    takes the same way round every obstacle), when the scenario gives none."""
     if scenario.reference_path:
         return ctx.reference_path_xy
-    from testbench.world.ground_truth import ground_truth
+    from scipy import ndimage
+
+    from testbench.world.ground_truth import GroundTruth, ground_truth
 
     radius = robot.geometry.footprint_radius_m + REFERENCE_CLEARANCE_MARGIN_M
+    margin = ground_truth(ctx.layout, radius)
+    frame = margin.frame
+    on_path = np.zeros(frame.shape, dtype=bool)
+    for a, b in zip(ctx.reference_path_xy[:-1], ctx.reference_path_xy[1:], strict=True):
+        n = max(int(np.linalg.norm(b - a) / (frame.cell_m / 2)) + 2, 2)
+        cells = frame.to_cell(np.linspace(a, b, n))
+        inside = frame.inside(cells)
+        on_path[cells[inside, 0], cells[inside, 1]] = True
+    corridor = ndimage.distance_transform_edt(~on_path) * frame.cell_m <= REFERENCE_CORRIDOR_M
+    narrowed = GroundTruth(frame, margin.occupied, margin.blocked | ~corridor, radius)
     start = (ctx.start.x, ctx.start.y)
     goal = (float(ctx.goal_xy[0]), float(ctx.goal_xy[1]))
-    route = ground_truth(ctx.layout, radius).shortest_path(start, goal)
+    route = narrowed.shortest_path(start, goal)
     return np.asarray(route, dtype=float) if route else ctx.reference_path_xy

@@ -1,0 +1,305 @@
+"""The scenario suite: every scenario (x seeds) in worker processes, summary.json/.md and JUnit.
+
+Each run writes its own artefacts under OUT/<scenario>-seed<N>/; a run that crashes is reported
+as an error for that run and never stops the others.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as futures
+import json
+import logging
+import math
+import multiprocessing
+import time
+import traceback
+import xml.etree.ElementTree as ET
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from testbench.errors import BadInputError, ScenarioError
+
+log = logging.getLogger(__name__)
+
+SUMMARY_METRICS = ("sr", "spl", "ne", "osr", "ndtw", "sdtw")
+
+
+@dataclass(frozen=True)
+class SuiteJob:
+    """One run: a scenario file with its overrides and seed, into its own folder."""
+
+    path: str
+    name: str
+    seed: int
+    overrides: tuple[str, ...]
+    out_dir: str
+    record: bool
+
+
+@dataclass
+class Summary:
+    """What summary.json holds; `runs` are result.json rows (plus `error` for crashed runs)."""
+
+    scenarios: int
+    sr: float
+    spl: float
+    ne: float
+    osr: float
+    ndtw: float
+    sdtw: float
+    runs: list[dict[str, Any]] = field(default_factory=list)
+    wall_time_s: float = 0.0
+    out_dir: str = ""
+
+    @property
+    def all_expectations_met(self) -> bool:
+        return all(r.get("expect_met", False) and not r.get("error") for r in self.runs)
+
+    def to_json_dict(self) -> dict[str, Any]:
+        return {
+            "scenarios": self.scenarios,
+            **{k: _finite(getattr(self, k)) for k in SUMMARY_METRICS},
+            "run_count": len(self.runs),
+            "expectations_met": sum(
+                1 for r in self.runs if r.get("expect_met") and not r.get("error")
+            ),
+            "wall_time_s": self.wall_time_s,
+            "runs": self.runs,
+        }
+
+
+def expand_paths(paths: Sequence[Path]) -> list[Path]:
+    """Files as given; folders contribute their *.yaml files, sorted by name."""
+    out: list[Path] = []
+    for p in paths:
+        if p.is_dir():
+            out.extend(sorted(p.glob("*.yaml")))
+        elif p.exists():
+            out.append(p)
+        else:
+            raise BadInputError(f"{p}: no such file or folder")
+    if not out:
+        raise BadInputError("no scenario files found in " + ", ".join(str(p) for p in paths))
+    return out
+
+
+def plan_jobs(
+    files: Sequence[Path], out_dir: Path, seeds: int, overrides: Sequence[str], record: bool
+) -> list[SuiteJob]:
+    """Validate every file first (nothing runs if one is bad), then one job per seed."""
+    from testbench.scenario import load_scenario
+
+    if seeds < 1:
+        raise BadInputError(f"--seeds must be at least 1, got {seeds}")
+    problems: list[str] = []
+    jobs: list[SuiteJob] = []
+    for path in files:
+        try:
+            scenario = load_scenario(path, overrides)
+        except ScenarioError as exc:
+            problems.append(str(exc))
+            continue
+        for k in range(seeds):
+            seed = scenario.seed + k
+            jobs.append(
+                SuiteJob(
+                    str(path),
+                    scenario.name,
+                    seed,
+                    tuple(overrides),
+                    str(out_dir / f"{scenario.name}-seed{seed}"),
+                    record,
+                )
+            )
+    if problems:
+        raise ScenarioError("\n".join(problems))
+    names = [j.name for j in jobs]
+    duplicates = sorted({n for n in names if names.count(n) > seeds})
+    if duplicates:
+        raise BadInputError(f"two scenario files share the name: {', '.join(duplicates)}")
+    return jobs
+
+
+def run_job(job: SuiteJob) -> dict[str, Any]:
+    """Run one job (in a worker process); never raises: a crash becomes an `error` row."""
+    logging.basicConfig(level=logging.WARNING)
+    from testbench.runner.api import run_scenario
+    from testbench.runner.episode import RunOptions
+    from testbench.scenario import load_scenario
+
+    try:
+        scenario = load_scenario(job.path, job.overrides)
+        result = run_scenario(
+            scenario,
+            RunOptions(seed=job.seed),
+            Path(job.out_dir),
+            record=job.record,
+            source_text=Path(job.path).read_text(encoding="utf-8"),
+            overrides=job.overrides,
+        )
+        row = result.to_json_dict()
+        row["expect"] = (
+            scenario.expect.model_dump(exclude_none=True) if scenario.expect is not None else {}
+        )
+        return row
+    except Exception as exc:  # one broken run must not stop the suite
+        return {
+            "scenario": job.name,
+            "seed": job.seed,
+            "scenario_file": job.path,
+            "out_dir": job.out_dir,
+            "expect_met": False,
+            "expect_failures": [f"run crashed: {type(exc).__name__}: {exc}"],
+            "error": traceback.format_exc(limit=8),
+        }
+
+
+def run_suite(
+    paths: Sequence[Path],
+    out_dir: Path | None = None,
+    workers: int = 1,
+    seeds: int = 1,
+    junit: Path | None = None,
+    overrides: Sequence[str] = (),
+    record: bool = True,
+    progress: Callable[[int, int, dict[str, Any]], None] | None = None,
+) -> Summary:
+    """Run every scenario x seed; write OUT/summary.json, OUT/summary.md and the JUnit file."""
+    from testbench.runner.api import default_out_dir
+
+    files = expand_paths(list(paths))
+    out = out_dir or default_out_dir("suite")
+    out.mkdir(parents=True, exist_ok=True)
+    jobs = plan_jobs(files, out, seeds, overrides, record)
+    t0 = time.perf_counter()
+    rows: list[dict[str, Any] | None] = [None] * len(jobs)
+    if workers <= 1:
+        for i, job in enumerate(jobs):
+            rows[i] = run_job(job)
+            if progress:
+                progress(i + 1, len(jobs), rows[i] or {})
+    else:
+        context = multiprocessing.get_context("spawn")
+        with futures.ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+            pending = {pool.submit(run_job, job): i for i, job in enumerate(jobs)}
+            for done, fut in enumerate(futures.as_completed(pending), start=1):
+                i = pending[fut]
+                try:
+                    rows[i] = fut.result()
+                except Exception as exc:  # the worker process itself died
+                    rows[i] = {
+                        "scenario": jobs[i].name,
+                        "seed": jobs[i].seed,
+                        "expect_met": False,
+                        "expect_failures": [f"worker died: {exc}"],
+                        "error": str(exc),
+                    }
+                if progress:
+                    progress(done, len(jobs), rows[i] or {})
+    runs = [r for r in rows if r is not None]
+    summary = summarise(runs, time.perf_counter() - t0)
+    summary.out_dir = str(out)
+    (out / "summary.json").write_text(json.dumps(summary.to_json_dict(), indent=2) + "\n")
+    (out / "summary.md").write_text(summary_markdown(summary))
+    if junit is not None:
+        write_junit(summary, junit)
+    return summary
+
+
+def summarise(runs: list[dict[str, Any]], wall_time_s: float = 0.0) -> Summary:
+    """Means over runs (rates as fractions); NE over runs that ended somewhere reachable."""
+    ok = [r for r in runs if not r.get("error")]
+
+    def mean(key: str, rows: list[dict[str, Any]]) -> float:
+        values = [float(r[key]) for r in rows if r.get(key) is not None]
+        values = [v for v in values if math.isfinite(v)]
+        return sum(values) / len(values) if values else math.nan
+
+    def rate(key: str) -> float:
+        return sum(1.0 for r in runs if r.get(key)) / len(runs) if runs else math.nan
+
+    return Summary(
+        scenarios=len({r.get("scenario") for r in runs}),
+        sr=rate("success"),
+        spl=sum(float(r.get("spl") or 0.0) for r in runs) / len(runs) if runs else math.nan,
+        ne=mean("ne", ok),
+        osr=rate("osr"),
+        ndtw=mean("ndtw", ok),
+        sdtw=sum(float(r.get("sdtw") or 0.0) for r in runs) / len(runs) if runs else math.nan,
+        runs=runs,
+        wall_time_s=wall_time_s,
+    )
+
+
+def summary_markdown(summary: Summary) -> str:
+    lines = [
+        "# Scenario suite",
+        "",
+        f"{len(summary.runs)} runs of {summary.scenarios} scenarios in "
+        f"{summary.wall_time_s:.0f} s: SR {summary.sr:.2f}, SPL {summary.spl:.2f}, "
+        f"NE {summary.ne:.2f} m, OSR {summary.osr:.2f}, nDTW {summary.ndtw:.2f}, "
+        f"SDTW {summary.sdtw:.2f}.",
+        "",
+        "| scenario | seed | agent | success | NE (m) | SPL | nDTW | collisions | stop | "
+        "expectation |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for r in summary.runs:
+        if r.get("error"):
+            verdict = "ERROR: " + "; ".join(r.get("expect_failures", []))
+        else:
+            verdict = (
+                "met"
+                if r.get("expect_met")
+                else "FAILED: " + "; ".join(r.get("expect_failures", []))
+            )
+        ne = r.get("ne")
+        lines.append(
+            f"| {r.get('scenario')} | {r.get('seed')} | {r.get('agent', '')} | "
+            f"{'yes' if r.get('success') else 'no'} | "
+            f"{'-' if ne is None else f'{float(ne):.2f}'} | {float(r.get('spl') or 0):.2f} | "
+            f"{float(r.get('ndtw') or 0):.2f} | {r.get('collisions', '-')} | "
+            f"{r.get('stop_reason', '-')} | {verdict} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def write_junit(summary: Summary, path: Path) -> None:
+    """One test case per run; failure = its expectation not met (with the reason)."""
+    failures = sum(1 for r in summary.runs if not r.get("expect_met") and not r.get("error"))
+    errors = sum(1 for r in summary.runs if r.get("error"))
+    suite = ET.Element(
+        "testsuite",
+        name="testbench scenarios",
+        tests=str(len(summary.runs)),
+        failures=str(failures),
+        errors=str(errors),
+        time=f"{summary.wall_time_s:.3f}",
+    )
+    for r in summary.runs:
+        case = ET.SubElement(
+            suite,
+            "testcase",
+            classname=f"scenarios.{r.get('scenario')}",
+            name=f"{r.get('scenario')}[seed={r.get('seed')}]",
+            time=f"{float(r.get('wall_time_s') or 0.0):.3f}",
+        )
+        reasons = "; ".join(r.get("expect_failures", []))
+        if r.get("error"):
+            node = ET.SubElement(case, "error", message=reasons)
+            node.text = str(r.get("error"))
+        elif not r.get("expect_met"):
+            node = ET.SubElement(case, "failure", message=reasons)
+            node.text = json.dumps({k: r.get(k) for k in ("ne", "spl", "stop_reason")})
+        ET.SubElement(case, "system-out").text = (
+            f"success={r.get('success')} ne={r.get('ne')} spl={r.get('spl')} "
+            f"stop_reason={r.get('stop_reason')} out_dir={r.get('out_dir')}"
+        )
+    path.parent.mkdir(parents=True, exist_ok=True)
+    ET.ElementTree(suite).write(path, encoding="utf-8", xml_declaration=True)
+
+
+def _finite(value: float) -> float | None:
+    return value if math.isfinite(value) else None

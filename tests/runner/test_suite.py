@@ -1,0 +1,101 @@
+"""The suite: summary keys, JUnit cases and failures, exit status, bad input."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+
+from testbench.errors import BadInputError, ScenarioError
+from testbench.runner.suite import expand_paths, plan_jobs, summarise, write_junit
+
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
+
+
+def test_summary_means_and_junit_failure(tmp_path: Path) -> None:
+    runs = [
+        {
+            "scenario": "a",
+            "seed": 0,
+            "success": True,
+            "spl": 0.8,
+            "ne": 0.5,
+            "osr": True,
+            "ndtw": 0.9,
+            "sdtw": 0.9,
+            "expect_met": True,
+            "expect_failures": [],
+        },
+        {
+            "scenario": "b",
+            "seed": 0,
+            "success": False,
+            "spl": 0.0,
+            "ne": None,
+            "osr": True,
+            "ndtw": 0.4,
+            "sdtw": 0.0,
+            "expect_met": False,
+            "expect_failures": ["expected success=true, got false"],
+        },
+    ]
+    summary = summarise(runs)
+    assert summary.sr == 0.5 and summary.osr == 1.0
+    assert summary.spl == pytest.approx(0.4) and summary.ne == pytest.approx(0.5)
+    assert not summary.all_expectations_met
+    path = tmp_path / "junit.xml"
+    write_junit(summary, path)
+    root = ET.parse(path).getroot()
+    cases = root.findall("testcase")
+    assert len(cases) == 2 and root.get("failures") == "1"
+    failure = cases[1].find("failure")
+    assert failure is not None and "expected success=true" in failure.get("message", "")
+    assert cases[0].find("failure") is None
+
+
+def test_bad_files_stop_the_suite_before_anything_runs(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("format: testbench/v1\nname: bad\nnope: 1\n")
+    with pytest.raises(ScenarioError, match="bad.yaml:3"):
+        plan_jobs([bad], tmp_path, 1, (), False)
+    with pytest.raises(BadInputError):
+        expand_paths([tmp_path / "missing"])
+    jobs = plan_jobs(expand_paths([SCENARIOS]), tmp_path, 2, (), False)
+    assert len(jobs) == 2 * len(list(SCENARIOS.glob("*.yaml")))
+    assert len({j.out_dir for j in jobs}) == len(jobs)
+
+
+@pytest.mark.slow
+def test_suite_cli_two_workers(tmp_path: Path) -> None:
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "testbench",
+            "suite",
+            str(SCENARIOS / "hall.yaml"),
+            str(SCENARIOS / "corridor.yaml"),
+            "--workers",
+            "2",
+            "--out",
+            str(tmp_path),
+            "--junit",
+            str(tmp_path / "j.xml"),
+            "--set",
+            "agent.kind=reference",
+            "--no-record",
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert out.returncode == 0, out.stderr
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    for key in ("scenarios", "sr", "spl", "ne", "osr", "ndtw", "sdtw", "runs"):
+        assert key in summary
+    assert summary["scenarios"] == 2 and summary["sr"] == 1.0
+    assert len(ET.parse(tmp_path / "j.xml").getroot().findall("testcase")) == 2
+    assert (tmp_path / "summary.md").read_text().count("| met |") == 2
