@@ -60,7 +60,7 @@ def test_summary_means_and_junit_failure(tmp_path: Path) -> None:
 def test_bad_files_stop_the_suite_before_anything_runs(tmp_path: Path) -> None:
     bad = tmp_path / "bad.yaml"
     bad.write_text("format: testbench/v1\nname: bad\nnope: 1\n")
-    with pytest.raises(ScenarioError, match="bad.yaml:3"):
+    with pytest.raises(ScenarioError, match=r"bad\.yaml:3"):
         plan_jobs([bad], tmp_path, 1, (), False)
     with pytest.raises(BadInputError):
         expand_paths([tmp_path / "missing"])
