@@ -1,0 +1,307 @@
+"""The `--hardware` config (hardware.yaml): which base, camera and pose drivers, strictly typed.
+
+Every problem is reported as `FILE:LINE: key.path: message` (unknown keys with a did-you-mean),
+all of them at once, as a BadInputError (exit 2). The backends' own options are passed to the
+HAL registry (`open_base`, `open_camera`, `open_pose`) unchanged.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError, model_validator
+from pydantic_core import PydanticCustomError
+
+from testbench.errors import BadInputError
+from testbench.scenario.models import did_you_mean
+from testbench.scenario.source import Issue, Path_, Source, YamlSyntaxError, parse_yaml
+
+HARDWARE_FORMAT = "testbench-hardware/v1"
+
+Int = Annotated[int, Strict()]
+Str = Annotated[str, Strict()]
+Bool = Annotated[bool, Strict()]
+PositiveInt = Annotated[int, Strict(), Field(gt=0)]
+Positive = Annotated[float, Strict(), Field(gt=0.0)]
+
+
+class _Strict(BaseModel):
+    """Frozen, no unknown keys (reported with the closest known key)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _known_keys(cls, data: Any) -> Any:
+        if isinstance(data, dict):
+            allowed = [f.alias or name for name, f in cls.model_fields.items()]
+            for key in data:
+                if key not in allowed:
+                    raise PydanticCustomError(
+                        "unknown_key",
+                        "unknown key '{key}'{hint}",
+                        {"key": str(key), "hint": did_you_mean(str(key), allowed)},
+                    )
+        return data
+
+
+class CanBase(_Strict):
+    """The Hexmove base on a CAN bus (python-can)."""
+
+    backend: Literal["can"]
+    interface: Str = Field("socketcan", description="python-can interface: socketcan, pcan, ...")
+    channel: Str = Field("can0", description="CAN channel, e.g. can0")
+    bitrate: PositiveInt = Field(500_000, description="bit/s (HEX-STD: 500000)")
+
+    def options(self) -> dict[str, Any]:
+        return {"interface": self.interface, "channel": self.channel, "bitrate": self.bitrate}
+
+    def where(self) -> str:
+        return f"CAN {self.interface}:{self.channel} at {self.bitrate} bit/s"
+
+
+class SerialBase(_Strict):
+    """The Hexmove base through the CAN2COM hub (USB serial)."""
+
+    backend: Literal["serial"]
+    port: Str = Field(description="serial device, e.g. /dev/ttyUSB0")
+    baud: PositiveInt = Field(460_800, description="baud (CAN2COM: 460800)")
+
+    def options(self) -> dict[str, Any]:
+        return {"port": self.port, "baud": self.baud}
+
+    def where(self) -> str:
+        return f"serial {self.port} at {self.baud} baud"
+
+
+class OrbbecCameraConfig(_Strict):
+    """The Orbbec Gemini 336L (pyorbbecsdk2): colour and depth stream profiles."""
+
+    backend: Literal["orbbec"]
+    width: PositiveInt = Field(640, description="pixels (the SDK must offer this profile)")
+    height: PositiveInt = Field(400, description="pixels")
+    fps: PositiveInt = Field(30, description="frames per second")
+    timeout_ms: PositiveInt = Field(100, description="wait per frame set, ms")
+    align: Bool = Field(True, description="align depth to colour (AlignFilter)")
+
+    def options(self) -> dict[str, Any]:
+        return {
+            "width": self.width,
+            "height": self.height,
+            "fps": self.fps,
+            "timeout_ms": self.timeout_ms,
+            "align": self.align,
+        }
+
+    def where(self) -> str:
+        return f"orbbec {self.width}x{self.height} at {self.fps} fps"
+
+
+class RealsensePoseConfig(_Strict):
+    """The Intel RealSense T265 (pyrealsense2 2.53.1)."""
+
+    backend: Literal["realsense"]
+    serial_number: Str | None = Field(None, description="pick one T265 when several are attached")
+
+    def options(self) -> dict[str, Any]:
+        return {"serial_number": self.serial_number}
+
+    def where(self) -> str:
+        serial = f" #{self.serial_number}" if self.serial_number else ""
+        return f"realsense T265{serial}"
+
+
+class ControlConfig(_Strict):
+    """Loop timing on the robot (wall clock)."""
+
+    rate_hz: Positive = Field(20.0, description="agent control rate, Hz")
+    startup_timeout_s: Positive = Field(
+        5.0, description="every device must be up and deliver data within this, s"
+    )
+
+
+BaseConfig = Annotated[CanBase | SerialBase, Field(discriminator="backend")]
+
+
+class HardwareConfig(_Strict):
+    """One hardware.yaml: the robot model and the driver of each device."""
+
+    format: Literal["testbench-hardware/v1"] = "testbench-hardware/v1"
+    robot: Str = Field("hexmove_trigger_a", description="the `name` of a robots/*/robot.yaml")
+    base: BaseConfig
+    camera: OrbbecCameraConfig
+    pose: RealsensePoseConfig
+    control: ControlConfig = Field(default_factory=lambda: ControlConfig.model_validate({}))
+
+    _source_name: str = "<string>"
+
+
+BACKEND_KINDS: dict[str, tuple[str, ...]] = {
+    "base": ("can", "serial"),
+    "camera": ("orbbec",),
+    "pose": ("realsense",),
+}
+
+
+def load_hardware_config(path: str | Path) -> HardwareConfig:
+    """Read and validate a hardware.yaml; BadInputError (exit 2) with FILE:LINE messages."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+        raise BadInputError(f"{p}: cannot read the hardware config: {reason}") from exc
+    return parse_hardware_config(text, str(p))
+
+
+def parse_hardware_config(text: str, source_name: str = "<string>") -> HardwareConfig:
+    """As load_hardware_config, from text; `source_name` names the file in messages."""
+    try:
+        source = parse_yaml(text)
+    except YamlSyntaxError as exc:
+        raise _error(source_name, [Issue((), exc.line, exc.message)]) from exc
+    if source.duplicates:
+        raise _error(source_name, source.duplicates)
+    if not isinstance(source.data, dict):
+        what = "the file is empty" if source.data is None else "it is not a mapping"
+        issue = Issue((), 1, f"a hardware config is a mapping with base, camera, pose ({what})")
+        raise _error(source_name, [issue])
+    try:
+        config = HardwareConfig.model_validate(source.data)
+    except ValidationError as exc:
+        issues = _dedupe([_issue(err, source) for err in exc.errors()])
+        raise _error(source_name, issues) from None
+    object.__setattr__(config, "_source_name", source_name)
+    return config
+
+
+def _error(source_name: str, issues: Sequence[Issue]) -> BadInputError:
+    ordered = sorted(issues, key=lambda i: (i.line or 0, repr(i.path)))
+    lines = [
+        f"{source_name}:{i.line}: {i.message}" if i.line else f"{source_name}: {i.message}"
+        for i in ordered
+    ]
+    return BadInputError("\n".join(lines))
+
+
+def _dotted(path: Path_) -> str:
+    return ".".join(str(p) for p in path)
+
+
+def _issue(err: Any, source: Source) -> Issue:
+    loc = _document_path(tuple(err["loc"]), source.data)
+    kind = err["type"]
+    ctx = err.get("ctx") or {}
+    where = _dotted(loc)
+    value = err.get("input")
+    if kind == "unknown_key":
+        path = (*loc, ctx["key"])
+        inside = f" in {where}" if where else ""
+        return Issue(path, source.line_of(path), f"unknown key '{ctx['key']}'{inside}{ctx['hint']}")
+    if kind == "missing":
+        parent = loc[:-1]
+        inside = f" in {_dotted(parent)}" if parent else ""
+        return Issue(parent, source.line_of(parent), f"missing key '{loc[-1]}'{inside}")
+    if kind in ("union_tag_invalid", "union_tag_not_found"):
+        role = str(loc[-1]) if loc else ""
+        known = BACKEND_KINDS.get(role, ())
+        path = (*loc, "backend")
+        if kind == "union_tag_not_found":
+            msg = f"{_dotted(path)}: missing key 'backend' (one of {', '.join(known)})"
+        else:
+            tag = str(ctx.get("tag"))
+            msg = (
+                f"{_dotted(path)}: unknown {role} backend '{tag}'{did_you_mean(tag, known)};"
+                f" known: {', '.join(known)}"
+            )
+        return Issue(path, source.line_of(path), msg)
+    if kind == "literal_error":
+        options = [
+            o.strip(" '") for o in str(ctx.get("expected", "")).replace(" or ", ",").split(",")
+        ]
+        options = [o for o in options if o]
+        hint = did_you_mean(str(value), options) if isinstance(value, str) else ""
+        if loc and loc[-1] == "backend" and len(loc) >= 2:
+            role = str(loc[-2])
+            msg = f"{where}: unknown {role} backend {value!r}{hint}; known: {', '.join(options)}"
+        else:
+            msg = f"{where}: {value!r} is not one of {', '.join(options)}{hint}"
+        return Issue(loc, source.line_of(loc), msg)
+    expected = _EXPECTED.get(kind)
+    if expected:
+        return Issue(loc, source.line_of(loc), f"{where}: expected {expected}, got {_show(value)}")
+    msg = str(err["msg"]).replace("Input should be", "must be")
+    if isinstance(value, int | float | str) and not isinstance(value, bool):
+        msg = f"{msg}, got {_show(value)}"
+    return Issue(loc, source.line_of(loc), f"{where}: {msg}" if where else msg)
+
+
+_EXPECTED = {
+    "float_type": "a number",
+    "float_parsing": "a number",
+    "int_type": "a whole number",
+    "int_parsing": "a whole number",
+    "int_from_float": "a whole number",
+    "bool_type": "true or false",
+    "bool_parsing": "true or false",
+    "string_type": "text",
+    "dict_type": "a mapping of keys",
+    "model_type": "a mapping of keys",
+    "model_attributes_type": "a mapping of keys",
+    "finite_number": "a finite number",
+}
+
+
+def _document_path(loc: tuple[Any, ...], data: Any) -> Path_:
+    """Pydantic's loc without the union tags (they are not keys of the document)."""
+    out: list[str | int] = []
+    node = data
+    for part in loc:
+        if isinstance(node, dict):
+            if part in node:
+                out.append(part)
+                node = node[part]
+            elif node.get("backend") == part:
+                continue
+            else:
+                out.append(part)
+                node = None
+        else:
+            out.append(part)
+            node = None
+    return tuple(out)
+
+
+def _dedupe(issues: list[Issue]) -> list[Issue]:
+    seen: set[tuple[Path_, str]] = set()
+    out = []
+    for issue in issues:
+        if (issue.path, issue.message) not in seen:
+            seen.add((issue.path, issue.message))
+            out.append(issue)
+    return out
+
+
+def _show(value: Any) -> str:
+    if isinstance(value, dict):
+        return "a mapping"
+    if isinstance(value, list):
+        return "a list"
+    if value is None:
+        return "nothing"
+    return repr(value)
+
+
+__all__ = [
+    "HARDWARE_FORMAT",
+    "CanBase",
+    "ControlConfig",
+    "HardwareConfig",
+    "OrbbecCameraConfig",
+    "RealsensePoseConfig",
+    "SerialBase",
+    "load_hardware_config",
+    "parse_hardware_config",
+]
