@@ -17,14 +17,22 @@ log = logging.getLogger(__name__)
 Measure = Callable[[bool], dict[str, Any]]
 
 
-def figure_groups() -> list[tuple[str, Measure]]:
+def group_names() -> list[str]:
+    """The figure groups, found without importing them (the CLI's help stays fast)."""
     import testbench.bench as package
 
+    return sorted(
+        info.name.removeprefix("figures_")
+        for info in pkgutil.iter_modules(package.__path__)
+        if info.name.startswith("figures_")
+    )
+
+
+def figure_groups() -> list[tuple[str, Measure]]:
     groups = []
-    for info in sorted(pkgutil.iter_modules(package.__path__), key=lambda i: i.name):
-        if info.name.startswith("figures_"):
-            module = importlib.import_module(f"{package.__name__}.{info.name}")
-            groups.append((info.name.removeprefix("figures_"), module.measure))
+    for name in group_names():
+        module = importlib.import_module(f"{__name__}.figures_{name}")
+        groups.append((name, module.measure))
     return groups
 
 

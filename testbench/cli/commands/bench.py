@@ -24,9 +24,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _group_names() -> list[str]:
-    from testbench.bench import figure_groups
+    from testbench.bench import group_names
 
-    return [name for name, _ in figure_groups()]
+    return group_names()
 
 
 def run(args: argparse.Namespace) -> int:
