@@ -94,8 +94,12 @@ class Simulation:
         gui: bool = False,
         physics_rate_hz: int = PHYSICS_RATE_HZ,
         control_rate_hz: float | None = None,
+        camera_enabled: bool = True,
     ) -> None:
         self.robot_model = robot
+        # False skips the scheduled renders (an agent that never looks saves ~90 % of the cost);
+        # render() still works on demand.
+        self.camera_enabled = camera_enabled
         self.sensors = sensors or SensorSettings()
         self.physics_rate_hz = int(physics_rate_hz)
         self.dt_s = 1.0 / self.physics_rate_hz
@@ -190,7 +194,7 @@ class Simulation:
         now = self.now_s()
         self.base.after_step(now)
         self.pose_sensor.update(self.base.pose, self.base.twist, now)
-        if self._step % self.camera_period_steps == 0:
+        if self.camera_enabled and self._step % self.camera_period_steps == 0:
             self._frame = self.camera.render(now)
             self._frame_fresh = self._frame is not None
 

@@ -139,3 +139,14 @@ def test_frames_come_at_the_configured_rate_with_sim_timestamps() -> None:
                 stamps.append(frame.stamp_s)
             assert s.read_camera() is None  # each frame is handed out once
         assert stamps == pytest.approx([0.1 * (i + 1) for i in range(10)])
+
+
+def test_camera_can_be_disabled_for_blind_agents() -> None:
+    from testbench.sim.simulation import Simulation
+
+    from .helpers import robot
+
+    with Simulation(room_layout(), robot(), Pose2D(2, 2, 0), camera_enabled=False) as s:
+        s.run_for(1.0)
+        assert s.read_camera() is None and s.camera.frames_rendered == 0
+        assert s.render() is not None and s.camera.frames_rendered == 1
