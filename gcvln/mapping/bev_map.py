@@ -11,7 +11,7 @@ import numpy as np
 from gcvln.config import AgentConfig
 from gcvln.mapping.objects import ObjectMap, ObjectParams
 from gcvln.mapping.occupancy import OccupancyGrid, OccupancyParams
-from gcvln.mapping.projection import backproject
+from gcvln.mapping.projection import backproject_image
 from gcvln.types import Detection, RgbdFrame, RobotSpec
 
 log = logging.getLogger(__name__)
@@ -24,7 +24,8 @@ class MapParams:
     occupancy: OccupancyParams = field(default_factory=OccupancyParams)
     objects: ObjectParams = field(default_factory=ObjectParams)
     robot_radius_m: float = 0.37
-    depth_stride: int = 1
+    depth_stride: int = 0  # 0: chosen from the image width, see BevMap.depth_stride
+    occupancy_columns: int = 160
     min_depth_m: float = 0.15
     max_depth_m: float = 20.0
     detection_min_score: float = 0.3
@@ -58,6 +59,14 @@ class BevMap:
         self.objects = ObjectMap(self.params.objects, self.params.min_sightings)
         self.frames_integrated = 0
 
+    def depth_stride(self, width_px: int) -> int:
+        """Column stride for occupancy: about `occupancy_columns` columns across the image, which
+        at 90 degrees HFOV samples one 5 cm cell per column at 4 m. Rows are sampled twice as
+        densely, since floors and table tops seen at a grazing angle stretch along the rows."""
+        if self.params.depth_stride > 0:
+            return self.params.depth_stride
+        return max(1, round(width_px / self.params.occupancy_columns))
+
     def update(self, frame: RgbdFrame, detections: Sequence[Detection] = ()) -> None:
         """Fold one frame into the occupancy grid and its detections into the object layer."""
         p = self.params
@@ -67,26 +76,37 @@ class BevMap:
                 f"depth image is {w}x{h} but the intrinsics are for "
                 f"{frame.intrinsics.width}x{frame.intrinsics.height}"
             )
-        cloud = backproject(frame, p.depth_stride, p.min_depth_m, p.max_depth_m)
+        stride = self.depth_stride(w)
+        row_stride = max(1, stride // 2)
+        image = backproject_image(frame, stride, p.min_depth_m, p.max_depth_m, row_stride)
+        cloud = image.select()
         self.grid.integrate(cloud.xyz, frame.camera_pose.position)
         self.frames_integrated += 1
         if not detections:
             return
-        depth = frame.depth_m
-        valid = np.isfinite(depth) & (depth >= p.min_depth_m)
-        valid &= depth <= min(p.max_depth_m, p.occupancy.max_range_m)
+        fine = image if stride == 1 else None
         for det in detections:
             if det.score < p.detection_min_score:
                 continue
-            if det.mask.shape != depth.shape:
+            if det.mask.shape != (h, w):
                 log.warning(
                     "detection %s has a %s mask for a %s image: ignored",
                     det.label,
                     det.mask.shape,
-                    depth.shape,
+                    (h, w),
                 )
                 continue
-            pts = backproject(frame, 1, p.min_depth_m, p.occupancy.max_range_m, det.mask & valid)
-            # Floor pixels inside a loose mask are not the object.
-            xyz = pts.xyz[pts.xyz[:, 2] >= 0.02]
+            pixels = int(np.count_nonzero(det.mask))
+            # Small or distant objects keep every pixel; big ones are thinned to ~max points.
+            if pixels / (stride * row_stride) >= 4 * p.objects.min_points:
+                pts = image.select(det.mask)
+            else:
+                if fine is None:
+                    fine = backproject_image(frame, 1, p.min_depth_m, p.max_depth_m)
+                pts = fine.select(det.mask)
+            xyz = pts.xyz
+            d = np.hypot(xyz[:, 0] - frame.camera_pose.position[0],
+                         xyz[:, 1] - frame.camera_pose.position[1])  # fmt: skip
+            # Floor pixels inside a loose mask are not the object; beyond range depth is poor.
+            xyz = xyz[(xyz[:, 2] >= 0.02) & (d <= p.occupancy.max_range_m)]
             self.objects.add_observation(xyz, det.label, det.score, frame.stamp_s)

@@ -12,14 +12,17 @@ from gcvln.types import CameraIntrinsics, Pose3D, RgbdFrame
 
 
 @lru_cache(maxsize=8)
-def pixel_rays(intrinsics: CameraIntrinsics, stride: int = 1) -> npt.NDArray[np.float32]:
-    """Optical-frame ray directions (H', W', 3) with unit z for every `stride`-th pixel.
+def pixel_rays(
+    intrinsics: CameraIntrinsics, stride: int = 1, row_stride: int | None = None
+) -> npt.NDArray[np.float32]:
+    """Optical-frame ray directions (H', W', 3) with unit z for every `stride`-th pixel
+    (every `row_stride`-th row, default the same).
 
     Pixel (u, v) covers [u, u+1) x [v, v+1) in image coordinates; its centre is at u + 0.5, which
     is why a principal point of W/2 lies on the image centre.
     """
     us = np.arange(0, intrinsics.width, stride, dtype=np.float32) + 0.5
-    vs = np.arange(0, intrinsics.height, stride, dtype=np.float32) + 0.5
+    vs = np.arange(0, intrinsics.height, row_stride or stride, dtype=np.float32) + 0.5
     x = (us - intrinsics.cx) / intrinsics.fx
     y = (vs - intrinsics.cy) / intrinsics.fy
     rays = np.empty((vs.size, us.size, 3), dtype=np.float32)
@@ -57,15 +60,59 @@ def backproject(
 
     Pixels with depth 0, NaN, or outside [min_depth_m, max_depth_m] give no point.
     """
-    depth = frame.depth_m[::stride, ::stride]
-    valid = np.isfinite(depth) & (depth >= min_depth_m) & (depth <= max_depth_m)
-    if mask is not None:
-        valid &= mask[::stride, ::stride]
-    rows, cols = np.nonzero(valid)
-    z = depth[rows, cols].astype(np.float32)
-    rays = pixel_rays(frame.intrinsics, stride)[rows, cols]
-    cam = rays * z[:, None]
-    rot, trans = camera_to_odom(frame.camera_pose)
-    xyz = cam @ rot.T + trans
-    pixel_index = (rows.astype(np.int64) * stride) * frame.intrinsics.width + cols * stride
-    return PointCloud(xyz.astype(np.float32, copy=False), pixel_index)
+    return backproject_image(frame, stride, min_depth_m, max_depth_m).select(mask)
+
+
+@dataclass(frozen=True, eq=False)
+class PointImage:
+    """Odom-frame points of every `row_stride`-th row and `stride`-th column, image-shaped
+    (H', W'), with a validity mask."""
+
+    x: npt.NDArray[np.float32]
+    y: npt.NDArray[np.float32]
+    z: npt.NDArray[np.float32]
+    valid: npt.NDArray[np.bool_]
+    stride: int
+    width: int
+    row_stride: int = 0  # 0: same as stride
+
+    def select(self, mask: npt.NDArray[np.bool_] | None = None, step: int = 1) -> PointCloud:
+        """The valid points (inside a full-resolution `mask`, if given; every `step`-th of the
+        strided pixels in each direction)."""
+        keep = self.valid
+        rs = self.row_stride or self.stride
+        if mask is not None:
+            keep = keep & mask[::rs, :: self.stride]
+        if step > 1:
+            keep = keep.copy()
+            sub = np.zeros_like(keep)
+            sub[::step, ::step] = True
+            keep &= sub
+        rows, cols = np.nonzero(keep)
+        xyz = np.stack([self.x[rows, cols], self.y[rows, cols], self.z[rows, cols]], axis=-1)
+        pixel_index = (rows.astype(np.int64) * rs) * self.width + cols * self.stride
+        return PointCloud(xyz, pixel_index)
+
+
+def backproject_image(
+    frame: RgbdFrame,
+    stride: int = 1,
+    min_depth_m: float = 0.1,
+    max_depth_m: float = 20.0,
+    row_stride: int | None = None,
+) -> PointImage:
+    """Back-project the whole (strided) depth image at once; callers pick points by mask."""
+    rs = row_stride or stride
+    depth = frame.depth_m[::rs, ::stride]
+    with np.errstate(invalid="ignore"):
+        valid = np.isfinite(depth) & (depth >= min_depth_m) & (depth <= max_depth_m)
+    d = np.where(valid, depth, 0.0).astype(np.float32, copy=False)
+    rays = pixel_rays(frame.intrinsics, stride, rs)
+    xr = rays[0, :, 0][None, :]
+    yr = rays[:, 0, 1][:, None]
+    rot, t = camera_to_odom(frame.camera_pose)
+    # Optical point (d*xr, d*yr, d): each odom coordinate is one broadcast linear combination.
+    out = []
+    for k in range(3):
+        out.append((d * (rot[k, 0] * xr + rot[k, 1] * yr + rot[k, 2]) + t[k]).astype(np.float32))
+    return PointImage(out[0], out[1], out[2], valid, stride, frame.intrinsics.width, rs)

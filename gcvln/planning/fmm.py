@@ -178,17 +178,43 @@ def descend(
         (frame.origin_xy[0] + c_lo * cell, frame.origin_xy[1] + r_lo * cell), cell, t.shape
     )
     start_cell = _cell_of(frame, start_xy)
-    big = float(t[finite].max()) + 10.0 * cell
-    tf = np.where(finite, t, big)
-    gy, gx = _finite_gradient(t)
-    # memoryviews give Python floats per index: far cheaper per step than numpy scalars.
-    gxm = np.ascontiguousarray(gx, dtype=np.float64).ravel().data
-    gym = np.ascontiguousarray(gy, dtype=np.float64).ravel().data
-    tfm = np.ascontiguousarray(tf, dtype=np.float64).ravel().data
+    # Python floats per index (memoryview) are far cheaper per step than numpy scalars; the
+    # gradient is computed only at the cells the descent visits.
+    tm = np.ascontiguousarray(t, dtype=np.float64).ravel().data
+    inf = math.inf
+    rows, cols = frame.shape
+    cache: dict[int, tuple[float, float]] = {}
+
+    def grad(i: int) -> tuple[float, float]:
+        """(d/dx, d/dy) per cell from finite neighbours only (one-sided next to walls), so
+        blocked cells do not push the descent off the walls it must follow round corners."""
+        g = cache.get(i)
+        if g is not None:
+            return g
+        t0 = tm[i]
+        if t0 == inf:
+            g = (0.0, 0.0)
+        else:
+            c = i % cols
+            lo = tm[i - 1] if c > 0 else inf
+            hi = tm[i + 1] if c < cols - 1 else inf
+            if lo < inf and hi < inf:
+                gxv = 0.5 * (hi - lo)
+            else:
+                gxv = hi - t0 if hi < inf else (t0 - lo if lo < inf else 0.0)
+            lo = tm[i - cols] if i >= cols else inf
+            hi = tm[i + cols] if i + cols < rows * cols else inf
+            if lo < inf and hi < inf:
+                gyv = 0.5 * (hi - lo)
+            else:
+                gyv = hi - t0 if hi < inf else (t0 - lo if lo < inf else 0.0)
+            g = (gxv, gyv)
+        cache[i] = g
+        return g
+
     gxg, gyg = field.goal_xy
     ox, oy = frame.origin_xy
     inv = 1.0 / cell
-    rows, cols = frame.shape
     px, py = float(start_xy[0]), float(start_xy[1])
     out_x, out_y = [px], [py]
     h = step_cells * cell
@@ -200,15 +226,20 @@ def descend(
             break
         fr = (py - oy) * inv - 0.5
         fc = (px - ox) * inv - 0.5
-        r0 = min(max(math.floor(fr), 0), rows - 2)
-        c0 = min(max(math.floor(fc), 0), cols - 2)
-        wr = min(max(fr - r0, 0.0), 1.0)
-        wc = min(max(fc - c0, 0.0), 1.0)
+        r0 = math.floor(fr)
+        r0 = 0 if r0 < 0 else (rows - 2 if r0 > rows - 2 else r0)
+        c0 = math.floor(fc)
+        c0 = 0 if c0 < 0 else (cols - 2 if c0 > cols - 2 else c0)
+        wr = fr - r0
+        wr = 0.0 if wr < 0.0 else (1.0 if wr > 1.0 else wr)
+        wc = fc - c0
+        wc = 0.0 if wc < 0.0 else (1.0 if wc > 1.0 else wc)
         i00 = r0 * cols + c0
         i10 = i00 + cols
+        g00, g01, g10, g11 = grad(i00), grad(i00 + 1), grad(i10), grad(i10 + 1)
         w00, w01, w10, w11 = (1 - wr) * (1 - wc), (1 - wr) * wc, wr * (1 - wc), wr * wc
-        dx = w00 * gxm[i00] + w01 * gxm[i00 + 1] + w10 * gxm[i10] + w11 * gxm[i10 + 1]
-        dy = w00 * gym[i00] + w01 * gym[i00 + 1] + w10 * gym[i10] + w11 * gym[i10 + 1]
+        dx = w00 * g00[0] + w01 * g01[0] + w10 * g10[0] + w11 * g11[0]
+        dy = w00 * g00[1] + w01 * g01[1] + w10 * g10[1] + w11 * g11[1]
         norm = math.hypot(dx, dy)
         cr, cc = math.floor((py - oy) * inv), math.floor((px - ox) * inv)
         ok = norm > 1e-12
@@ -216,12 +247,12 @@ def descend(
             nx, ny = px - h * dx / norm, py - h * dy / norm
             nr, nc = math.floor((ny - oy) * inv), math.floor((nx - ox) * inv)
             if 0 <= nr < rows and 0 <= nc < cols:
-                tn = tfm[nr * cols + nc]
-                ok = tn < big and tn <= tfm[cr * cols + cc] + slack
+                tn = tm[nr * cols + nc]
+                ok = tn < inf and tn <= tm[cr * cols + cc] + slack
             else:
                 ok = False
         if not ok:
-            step = _steepest_neighbour(tf, frame, (cr, cc))
+            step = _steepest_neighbour(t, frame, (cr, cc))
             if step is None:
                 break
             nx, ny = float(step[0]), float(step[1])
@@ -231,28 +262,6 @@ def descend(
     out_x.append(gxg)
     out_y.append(gyg)
     return np.stack([np.asarray(out_x), np.asarray(out_y)], axis=-1)
-
-
-def _finite_gradient(t: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """d/drow and d/dcol of the field using only finite neighbours (one-sided next to walls), so
-    blocked cells do not bend the descent away from the walls it must follow round corners."""
-    out = []
-    for axis in (0, 1):
-        pad = [(0, 0), (0, 0)]
-        pad[axis] = (1, 1)
-        tp = np.pad(t, pad, constant_values=np.inf)
-        n = t.shape[axis]
-        lo = np.take(tp, np.arange(0, n), axis=axis)
-        hi = np.take(tp, np.arange(2, n + 2), axis=axis)
-        with np.errstate(invalid="ignore"):
-            fwd = hi - t
-            bwd = t - lo
-            f_ok, b_ok = np.isfinite(fwd), np.isfinite(bwd)
-            g = np.where(
-                f_ok & b_ok, 0.5 * (fwd + bwd), np.where(f_ok, fwd, np.where(b_ok, bwd, 0.0))
-            )
-        out.append(np.where(np.isfinite(t), g, 0.0))
-    return out[0], out[1]
 
 
 def _steepest_neighbour(
@@ -294,11 +303,14 @@ class FmmPlanner:
         coarse_factor: int = 2,
         clearance_m: float = 0.0,
         clearance_min_speed: float = 0.3,
+        order: int = 1,
     ) -> None:
         """corridor_m: march the fine grid only within this distance of a path found first on a
         grid coarser by coarse_factor (None: always march the whole fine grid).
         clearance_m: cells nearer than this to a blocked cell are slower (down to
-        clearance_min_speed next to it), so paths keep off walls when there is room."""
+        clearance_min_speed next to it), so paths keep off walls when there is room.
+        order: finite-difference order of the march (1 is faster; the path follows the field's
+        gradient, which first order already gets right; geodesic_distance uses 2)."""
         if unknown_cell_cost < 1.0:
             raise ValueError("unknown_cell_cost must be >= 1 (unknown space is never cheaper)")
         self.unknown_cell_cost = unknown_cell_cost
@@ -307,6 +319,7 @@ class FmmPlanner:
         self.coarse_factor = coarse_factor
         self.clearance_m = clearance_m
         self.clearance_min_speed = clearance_min_speed
+        self.order = order
 
     def _corridor(
         self,
@@ -399,11 +412,11 @@ class FmmPlanner:
         if self.corridor_m is not None:
             corridor = self._corridor(frame, component, speed, start_on, goal)
             if corridor is not None and corridor[_cell_of(frame, goal)]:
-                field = arrival_field(frame, corridor, goal, speed)
+                field = arrival_field(frame, corridor, goal, speed, order=self.order)
                 if not math.isfinite(field.time_m[start_cell]):
                     field = None
         if field is None:
-            field = arrival_field(frame, component, goal, speed)
+            field = arrival_field(frame, component, goal, speed, order=self.order)
         path = descend(field, start_on)
         if start_on != start_xy:
             path = np.vstack([np.asarray(start_xy, dtype=float)[None, :], path])
