@@ -7,6 +7,7 @@ from collections.abc import Callable, Sequence
 from gcvln.config import Ablation, AgentConfig
 from gcvln.errors import ConfigError
 from gcvln.graph.library import XY, BoundConstraint
+from gcvln.solver.node import NodeSolve, direction_frontiers, solve_node
 from gcvln.solver.objects import LabelMatch, ObjectCandidate, ObjectSolution, solve_object
 from gcvln.solver.problem import Reachable, WaypointProblem, WaypointSolution, WaypointSolver
 from gcvln.solver.raster import RandomFeasibleSolver, RasterSolver
@@ -40,17 +41,7 @@ def waypoint_problem(
     rng_seed: int | None = None,
 ) -> WaypointProblem:
     """P1 for one waypoint with every hyperparameter from the config."""
-    return WaypointProblem(
-        constraints=tuple(constraints),
-        origin_xy=(float(origin_xy[0]), float(origin_xy[1])),
-        r_max_m=config.r_max_m,
-        max_solutions=config.max_solutions,
-        exclusion_radius_m=config.exclusion_radius_m,
-        reachable=reachable,
-        grid_m=config.solver_grid_m,
-        seeds=config.solver_seeds,
-        rng_seed=config.seed if rng_seed is None else rng_seed,
-    )
+    return WaypointProblem.from_config(constraints, origin_xy, config, reachable, rng_seed)
 
 
 def solve_waypoint(
@@ -69,6 +60,7 @@ def solve_waypoint(
 __all__ = [
     "SOLVERS",
     "LabelMatch",
+    "NodeSolve",
     "ObjectCandidate",
     "ObjectSolution",
     "RandomFeasibleSolver",
@@ -78,7 +70,9 @@ __all__ = [
     "WaypointProblem",
     "WaypointSolution",
     "WaypointSolver",
+    "direction_frontiers",
     "make_waypoint_solver",
+    "solve_node",
     "solve_object",
     "solve_waypoint",
     "waypoint_problem",

@@ -14,6 +14,7 @@ from typing import Protocol
 import numpy as np
 import numpy.typing as npt
 
+from gcvln.config import AgentConfig
 from gcvln.graph.library import XY, BoundConstraint, intersect_boxes
 from gcvln.graph.terms import Box
 from gcvln.types import FloatArray
@@ -51,6 +52,28 @@ class WaypointProblem:
     grid_m: float = 0.05
     seeds: int = 12
     rng_seed: int = 0
+
+    @classmethod
+    def from_config(
+        cls,
+        constraints: Sequence[BoundConstraint],
+        origin_xy: XY,
+        config: AgentConfig,
+        reachable: Reachable | None = None,
+        rng_seed: int | None = None,
+    ) -> WaypointProblem:
+        """P1 with every hyperparameter from the agent's config."""
+        return cls(
+            constraints=tuple(constraints),
+            origin_xy=(float(origin_xy[0]), float(origin_xy[1])),
+            r_max_m=config.r_max_m,
+            max_solutions=config.max_solutions,
+            exclusion_radius_m=config.exclusion_radius_m,
+            reachable=reachable,
+            grid_m=config.solver_grid_m,
+            seeds=config.solver_seeds,
+            rng_seed=config.seed if rng_seed is None else rng_seed,
+        )
 
     def score(self, points: npt.ArrayLike) -> tuple[FloatArray, FloatArray]:
         """(objective, margin) at each point: the sum of sum(c), and the min of min(c) (0 when

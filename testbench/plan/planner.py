@@ -25,9 +25,7 @@ from scipy import ndimage
 from gcvln.config import AgentConfig
 from gcvln.graph import (
     BoundConstraint,
-    Constraint,
     ConstraintType,
-    EdgeRole,
     GraphConstraint,
     NodeKind,
     build_graph_constraint,
@@ -36,12 +34,7 @@ from gcvln.graph import (
 from gcvln.instruction.graph import InstructionGraph
 from gcvln.perception import make_label_matcher
 from gcvln.ports import LabelMatcher
-from gcvln.solver import (
-    ObjectCandidate,
-    make_waypoint_solver,
-    solve_object,
-    waypoint_problem,
-)
+from gcvln.solver import ObjectCandidate, direction_frontiers, make_waypoint_solver, solve_node
 from gcvln.tree import BranchKind, Done, NavigationTree
 from testbench.errors import BadInputError
 from testbench.scenario import Scenario
@@ -174,33 +167,32 @@ def plan_scenario(
         if name is not None:
             coords = tree.path_coords()
             node = k.node(name)
-            bound = k.bind(name, coords, yaw)
-            parent = tree.drive_point()
+            robot = tree.drive_point()
             frontiers: list[Any] = []
-            if node.kind is NodeKind.WAYPOINT:
-                problem = waypoint_problem(bound, parent, cfg, reachable, cfg.seed + calls)
-                calls += 1
-                found: list[Any] = list(solver.solve(problem))
-            elif name in unseen:
-                # Nothing in this world can ever be seen as it: stand it at the stage's start.
-                found = [parent]
+            if name in unseen:
+                # Nothing in this world can ever be seen as it: stand it where the robot is.
+                bound = k.bind(name, coords, yaw)
+                found: list[Any] = [robot]
             else:
-                ref = node.ref
-                assert ref is not None
-                pool = rooms if ref.room else objects
-                found = solve_object(
-                    ref.name,
-                    bound,
-                    pool,
-                    parent,
+                result = solve_node(
+                    k,
+                    name,
+                    coords,
+                    yaw,
+                    robot,
                     cfg,
-                    direction_rad=k.stage_direction_rad(node.stage, coords, yaw),
-                    ordinal=ref.ordinal,
-                    matcher=match,
+                    solver,
+                    reachable,
+                    objects,
+                    rooms,
+                    match,
+                    cfg.seed + calls,
                 )
-                if not found:
-                    frontiers = _frontiers(
-                        k, node.stage, coords, yaw, parent, cfg, reachable, cfg.seed + calls
+                calls += 1
+                bound, found = result.constraints, list(result.solutions)
+                if not found and node.kind is NodeKind.OBJECT:
+                    frontiers = direction_frontiers(
+                        k, node.stage, coords, yaw, robot, cfg, reachable, cfg.seed + calls
                     )
                     calls += 1
             solves.append(
@@ -209,7 +201,7 @@ def plan_scenario(
                     tree.current.id,
                     bound,
                     tuple(_xy(s) for s in found),
-                    origin_xy=parent,
+                    origin_xy=robot,
                     relaxed=name in unseen,
                 )
             )
@@ -243,40 +235,6 @@ def plan_scenario(
 def _xy(solution: Any) -> XY:
     xy = getattr(solution, "xy", solution)
     return (float(xy[0]), float(xy[1]))
-
-
-def _frontiers(
-    k: GraphConstraint,
-    stage: int,
-    coords: dict[str, XY],
-    yaw: float,
-    robot_xy: XY,
-    cfg: AgentConfig,
-    reachable: Any,
-    seed: int,
-) -> list[Any]:
-    """Points to explore from when an object is not in range: the stage's direction
-    constraint (type 1, or type 4 when the direction is unknown) re-centred on the robot."""
-    direction = k.stage_direction_rad(stage, coords, yaw)
-    offset = None if direction is None else 0.0
-    ctype = ConstraintType.ANY if direction is None else ConstraintType.ANGLE
-    spec = Constraint(
-        ctype,
-        "frontier",
-        ("robot",),
-        stage,
-        EdgeRole.WAYPOINT,
-        heading_offset_deg=offset,
-        angle_tolerance_deg=cfg.angle_tolerance_deg,
-    )
-    bound = spec.bind({"robot": robot_xy}, direction or 0.0)
-    problem = waypoint_problem([bound], robot_xy, cfg, reachable, seed)
-    far = [
-        s
-        for s in make_waypoint_solver(cfg).solve(problem)
-        if math.dist(s.xy, robot_xy) > cfg.exclusion_radius_m
-    ]
-    return far[: cfg.exploration_branches]
 
 
 def _unseen_nodes(
