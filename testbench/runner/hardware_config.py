@@ -209,13 +209,13 @@ def _issue(err: Any, source: Source) -> Issue:
         known = BACKEND_KINDS.get(role, ())
         path = (*loc, "backend")
         if kind == "union_tag_not_found":
-            msg = f"{_dotted(path)}: missing key 'backend' (one of {', '.join(known)})"
-        else:
-            tag = str(ctx.get("tag"))
-            msg = (
-                f"{_dotted(path)}: unknown {role} backend '{tag}'{did_you_mean(tag, known)};"
-                f" known: {', '.join(known)}"
-            )
+            msg = f"missing key 'backend' in {where} (one of {', '.join(known)})"
+            return Issue(loc, source.line_of(loc), msg)
+        tag = str(ctx.get("tag"))
+        msg = (
+            f"{_dotted(path)}: unknown {role} backend '{tag}'{did_you_mean(tag, known)};"
+            f" known: {', '.join(known)}"
+        )
         return Issue(path, source.line_of(path), msg)
     if kind == "literal_error":
         options = [

@@ -177,12 +177,19 @@ class DriveForward:
         return Twist(self.speed_m_s, 0.0, 0.0)
 
 
-def task(goal_xy: tuple[float, float] = (2.0, 1.0), **kw: float) -> Task:
-    """Start (1, 1) facing +x in the start frame; goal at goal_xy."""
+def task(
+    *,
+    goal_x: float = 2.0,
+    goal_y: float = 1.0,
+    radius: float = 0.5,
+    time_s: float = 60.0,
+    distance_m: float = 50.0,
+) -> Task:
+    """Start (1, 1) facing +x in the start frame; goal at (goal_x, goal_y)."""
     return Task(
         start=Pose2D(1.0, 1.0, 0.0),
-        goal_xy=goal_xy,
-        goal_radius_m=kw.get("radius", 0.5),
-        time_limit_s=kw.get("time_s", 60.0),
-        distance_limit_m=kw.get("distance_m", 50.0),
+        goal_xy=(goal_x, goal_y),
+        goal_radius_m=radius,
+        time_limit_s=time_s,
+        distance_limit_m=distance_m,
     )
