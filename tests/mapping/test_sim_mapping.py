@@ -19,7 +19,6 @@ from gcvln.config import AgentConfig
 from gcvln.mapping import BevMap, MapParams
 from gcvln.mapping.metrics import dilate, tolerant_iou
 from gcvln.types import Pose2D, Twist
-
 from testbench.robot_model import find_robot
 from testbench.scenario.models import World
 from testbench.sim.camera import CameraSettings
