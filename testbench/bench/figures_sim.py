@@ -1,6 +1,7 @@
 """Simulator figures: real-time factor of an episode, render rates, peak memory of an episode.
 
-sim_rtf: simulated seconds per wall second for scenarios/hall.yaml with the camera at 5 Hz,
+sim_rtf: simulated seconds per wall second (sim_rtf_cpu: per CPU second, less sensitive to other
+load on the machine) for scenarios/hall.yaml with the camera at 5 Hz,
 320x200, physics at 240 Hz, the robot following the scenario's reference path with a
 proportional holonomic controller at 20 Hz (30 simulated s; 10 s with --quick).
 render_fps_WxH: camera frames per wall second (TinyRenderer) from the hall's start pose.
@@ -77,7 +78,7 @@ def run_episode(sim_s: float) -> dict[str, Any]:
     try:
         waypoints = list(path[1:]) or [(sim.true_pose().x + 5.0, sim.true_pose().y)]
         frames = 0
-        wall0 = time.perf_counter()
+        wall0, cpu0 = time.perf_counter(), time.process_time()
         steps = round(sim_s * sim.physics_rate_hz)
         for _ in range(steps):
             if sim.is_control_step():
@@ -94,9 +95,11 @@ def run_episode(sim_s: float) -> dict[str, Any]:
             if sim.read_camera() is not None:
                 frames += 1
         wall_s = time.perf_counter() - wall0
+        cpu_s = time.process_time() - cpu0
         return {
             "sim_s": sim.now_s(),
             "wall_s": wall_s,
+            "cpu_s": cpu_s,
             "frames": frames,
             "collisions": sim.collisions,
             "distance_m": sim.pose_sensor.distance_m,
@@ -141,6 +144,8 @@ def measure(quick: bool) -> dict[str, Any]:
     episode = run_episode(sim_s)
     return {
         "sim_rtf": round(episode["sim_s"] / episode["wall_s"], 2),
+        # Simulated seconds per CPU second of this process: what sim_rtf is on an idle core.
+        "sim_rtf_cpu": round(episode["sim_s"] / episode["cpu_s"], 2),
         "sim_episode_sim_s": episode["sim_s"],
         "sim_episode_frames": episode["frames"],
         "sim_episode_collisions": episode["collisions"],
