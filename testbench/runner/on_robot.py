@@ -648,8 +648,9 @@ def build_on_robot_agent(scenario: Scenario, robot: RobotModel, config: AgentCon
     """The scenario's agent without ground truth; BadInputError for kinds that need a world.
 
     reference: drives the scenario's reference_path (start frame), refused without one;
-    landmark: refused (it reads object positions from the world); gcvln: through
-    testbench.agents.factory.build_agent with a world-less context (sim None)."""
+    gcvln and landmark (they perceive, no ground truth): through
+    testbench.agents.factory.build_agent with a world-less OdomContext and sim None (the
+    factory refuses them while it has no real detector)."""
     kind = scenario.agent.kind
     task = Task.from_scenario(scenario)
     if kind == "reference":
@@ -661,12 +662,6 @@ def build_on_robot_agent(scenario: Scenario, robot: RobotModel, config: AgentCon
         from testbench.agents.reference import ReferenceAgent
 
         return ReferenceAgent(reference_path_odom(task), robot.spec())
-    if kind == "landmark":
-        raise BadInputError(
-            f"{scenario.name}: agent kind 'landmark' reads object positions from the simulated"
-            " world and cannot run on the robot; use kind gcvln (or reference with a"
-            " reference_path)"
-        )
     from testbench.agents.factory import build_agent
 
     try:
@@ -856,6 +851,7 @@ def describe_plan(
         f" speed <= {limits.max_linear_speed_m_s:g} m/s, {limits.max_angular_speed_rad_s:g}"
         f" rad/s; control {config.control.rate_hz:g} Hz",
         "  stop:        Ctrl-C (or SIGTERM) commands zero and closes every device",
+        "  writes:      result.json and trace.json (no run.mcap on the robot yet)",
     ]
     return "\n".join(lines)
 

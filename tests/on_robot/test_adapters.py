@@ -33,7 +33,9 @@ def _sensor_reading(base: Pose2D, mount: Pose2D, first: Pose2D) -> Pose2D:
 def test_mounted_pose_recovers_the_base_pose(mount: Pose2D) -> None:
     rng = np.random.default_rng(3)
     first = Pose2D(0.3, -0.2, 0.7)  # the sensor's frame need not start at zero
-    bases = [Pose2D()] + [Pose2D(*rng.uniform(-3, 3, 2), rng.uniform(-3, 3)) for _ in range(20)]
+    bases = [Pose2D()] + [
+        Pose2D(float(x), float(y), float(a)) for x, y, a in rng.uniform(-3, 3, (20, 3))
+    ]
     source = MountedPoseSource(
         Scripted([PoseStamped(_sensor_reading(b, mount, first), 0.0) for b in bases]), mount
     )

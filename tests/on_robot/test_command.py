@@ -205,11 +205,12 @@ def test_confirmed_yes_runs_and_plan_names_the_devices(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     ("change", "message"),
     [
-        ("agent: {kind: landmark}", "'landmark' reads object positions"),
+        ("agent: {kind: landmark}", "lab_walk: on the robot: "),
+        ("agent: {kind: gcvln}", "lab_walk: on the robot: "),
         ("agent: {kind: reference}\nreference_path: null", "needs the scenario's reference_path"),
     ],
 )
-def test_agent_kinds_that_need_ground_truth_are_refused(change: str, message: str) -> None:
+def test_agent_kinds_not_available_on_the_robot_are_refused(change: str, message: str) -> None:
     text = SCENARIO.replace("agent: {kind: reference}", change)
     if "reference_path: null" in change:
         text = text.replace("reference_path: [[1, 1], [1, 3]]\n", "")
@@ -218,11 +219,15 @@ def test_agent_kinds_that_need_ground_truth_are_refused(change: str, message: st
         build_on_robot_agent(scenario, find_robot("hexmove_trigger_a"), AgentConfig())
 
 
+def _never_opened(*args: Any) -> Any:
+    raise AssertionError("must not open devices")
+
+
 def test_robot_mismatch_is_bad_input(tmp_path: Path) -> None:
     hw = tmp_path / "hw.yaml"
     hw.write_text(HARDWARE.read_text().replace("robot: hexmove_trigger_a", "robot: other_bot"))
     with pytest.raises(BadInputError, match="robot 'other_bot' but the scenario is for"):
-        run_on_robot(_args(tmp_path, hardware=str(hw)), opener=lambda *a: None)
+        run_on_robot(_args(tmp_path, hardware=str(hw)), opener=_never_opened)
 
 
 def _cli(*argv: str) -> subprocess.CompletedProcess[str]:

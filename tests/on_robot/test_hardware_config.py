@@ -118,5 +118,5 @@ def test_unusable_files(text: str, expected: str) -> None:
 
 
 def test_missing_file_names_it(tmp_path: Path) -> None:
-    with pytest.raises(BadInputError, match="nope.yaml: cannot read the hardware config"):
+    with pytest.raises(BadInputError, match=r"nope\.yaml: cannot read the hardware config"):
         load_hardware_config(tmp_path / "nope.yaml")
