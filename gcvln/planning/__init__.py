@@ -1,11 +1,19 @@
-"""Local motion: Fast Marching planning, geodesic distances and a path follower."""
+"""Local motion: Fast Marching planning, geodesic distances, a path follower and a navigator."""
 
 from gcvln.planning.fmm import ArrivalField, FmmPlanner, Plan, arrival_field, descend
+from gcvln.planning.follower import FollowerParams, PathFollower
 from gcvln.planning.geodesic import geodesic_distance, shortest_path
+from gcvln.planning.navigator import LocalNavigator, NavigatorParams, NavStatus, NavStep
 
 __all__ = [
     "ArrivalField",
     "FmmPlanner",
+    "FollowerParams",
+    "LocalNavigator",
+    "NavStatus",
+    "NavStep",
+    "NavigatorParams",
+    "PathFollower",
     "Plan",
     "arrival_field",
     "descend",

@@ -18,6 +18,7 @@ import pytest
 from gcvln.config import AgentConfig
 from gcvln.mapping import BevMap, MapParams
 from gcvln.mapping.metrics import dilate, tolerant_iou
+from gcvln.mapping.objects import ObjectInstance
 from gcvln.types import Pose2D, Twist
 from testbench.robot_model import find_robot
 from testbench.scenario.models import World
@@ -34,16 +35,18 @@ RANGE_M = 4.0
 
 def room() -> Layout:
     return build_layout(
-        World(
-            rooms=[{"name": "room", "min": [0, 0], "max": [8, 6]}],
-            objects=[
-                {"class": "sofa", "at": [6.3, 4.9], "yaw": 180},
-                {"class": "table", "at": [1.8, 4.4]},
-                {"class": "cabinet", "at": [7.5, 1.2], "yaw": 90},
-                {"class": "chair", "at": [2.6, 1.3], "yaw": 45},
-                {"class": "plant", "at": [0.6, 0.6]},
-                {"class": "bed", "at": [4.2, 0.95]},
-            ],
+        World.model_validate(
+            dict(
+                rooms=[{"name": "room", "min": [0, 0], "max": [8, 6]}],
+                objects=[
+                    {"class": "sofa", "at": [6.3, 4.9], "yaw": 180},
+                    {"class": "table", "at": [1.8, 4.4]},
+                    {"class": "cabinet", "at": [7.5, 1.2], "yaw": 90},
+                    {"class": "chair", "at": [2.6, 1.3], "yaw": 45},
+                    {"class": "plant", "at": [0.6, 0.6]},
+                    {"class": "bed", "at": [4.2, 0.95]},
+                ],
+            )
         )
     )
 
@@ -127,7 +130,7 @@ def object_errors(result: Scan) -> list[tuple[str, float, float]]:
         assert candidates, f"{name} was seen ({pixels} px) but is not on the map"
         true_centre = np.asarray(obj.centre_xy)
 
-        def centre_world(inst) -> np.ndarray:  # type: ignore[no-untyped-def]
+        def centre_world(inst: ObjectInstance) -> np.ndarray:
             return _odom_to_world(np.asarray(inst.footprint_centre_xy))
 
         best = min(candidates, key=lambda i: float(np.hypot(*(centre_world(i) - true_centre))))

@@ -48,6 +48,7 @@ class _Handler(BaseHTTPRequestHandler):
             self.end_headers()
             return
         img = cv2.imdecode(np.frombuffer(base64.b64decode(body["image_png_b64"]), np.uint8), 1)
+        assert img is not None
         mask = np.zeros(img.shape[:2], np.uint8)
         mask[10:20, 5:25] = 255
         _, png = cv2.imencode(".png", mask)
@@ -97,6 +98,7 @@ def test_detections_round_trip(server: _Server) -> None:
     req = server.requests[0]
     assert req["text_prompt"] == "sofa. tv."
     img = cv2.imdecode(np.frombuffer(base64.b64decode(req["image_png_b64"]), np.uint8), 1)
+    assert img is not None
     assert tuple(img[0, 0]) == (0, 0, 200)  # sent as PNG in BGR order: red stays red
 
 

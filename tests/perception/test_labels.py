@@ -128,7 +128,7 @@ class _FakeModel:
     def __init__(self) -> None:
         self.calls = 0
 
-    def encode(self, names, normalize_embeddings, convert_to_numpy):  # type: ignore[no-untyped-def]
+    def encode(self, names, normalize_embeddings, convert_to_numpy):
         import numpy as np
 
         self.calls += 1

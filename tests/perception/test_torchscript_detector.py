@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -10,17 +11,17 @@ import pytest
 from gcvln.errors import PerceptionError
 from gcvln.types import CameraIntrinsics, Pose3D, RgbdFrame
 
-torch = pytest.importorskip("torch")
+torch: Any = pytest.importorskip("torch")
 
 
-class _Tiny(torch.nn.Module):  # type: ignore[misc]
+class _Tiny(torch.nn.Module):
     """Finds bright-red pixels as one 'sofa' and bright-green as one 'plant'."""
 
     def __init__(self) -> None:
         super().__init__()
         self.class_names = ["sofa", "plant"]
 
-    def forward(self, image: torch.Tensor):  # type: ignore[no-untyped-def]
+    def forward(self, image: torch.Tensor):
         red = (image[0] > 0.5) & (image[1] < 0.5)
         green = (image[1] > 0.5) & (image[0] < 0.5)
         masks = torch.stack([red, green]).float()

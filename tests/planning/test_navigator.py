@@ -33,7 +33,7 @@ def _l_corridor() -> tuple[GridFrame, np.ndarray]:
     return frame, ~free
 
 
-def _drive(nav: LocalNavigator, grid: OccupancyGrid, pose: Pose2D, steps: int, robot: RobotSpec):  # type: ignore[no-untyped-def]
+def _drive(nav: LocalNavigator, grid: OccupancyGrid, pose: Pose2D, steps: int, robot: RobotSpec):
     poses, cmds, statuses = [pose], [], []
     for k in range(steps):
         out = nav.step(pose, k * DT, grid)

@@ -27,10 +27,12 @@ CONTROL_HZ = 20
 @pytest.mark.slow
 def test_drives_round_a_corner_without_collision() -> None:
     layout = build_layout(
-        World(
-            rooms=[{"name": "room", "min": [0, 0], "max": [8, 6]}],
-            walls=[{"from": [4, 0], "to": [4, 4.2]}],
-            objects=[{"class": "cabinet", "at": [2.5, 5.5]}],
+        World.model_validate(
+            {
+                "rooms": [{"name": "room", "min": [0, 0], "max": [8, 6]}],
+                "walls": [{"from": [4, 0], "to": [4, 4.2]}],
+                "objects": [{"class": "cabinet", "at": [2.5, 5.5]}],
+            }
         )
     )
     geodesic = ground_truth(layout, 0.37).geodesic_distance(START.xy.tolist(), GOAL_XY)
