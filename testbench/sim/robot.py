@@ -17,9 +17,10 @@ from dataclasses import dataclass
 import pybullet as p
 
 from gcvln.types import Pose2D, Twist, wrap_angle
+from testbench.hal.constants import DeltaOmniGeometry
+from testbench.hal.kinematics import inverse as wheel_rim_speeds
 from testbench.robot_model import RobotModel
 from testbench.sim.faults import FaultSchedule
-from testbench.sim.kinematics import wheel_speeds
 
 log = logging.getLogger(__name__)
 
@@ -68,6 +69,11 @@ class SimBase:
     ) -> None:
         self._cid = client_id
         self.robot = robot
+        self._geometry = DeltaOmniGeometry(
+            wheel_distance_m=robot.kinematics.wheel_distance_m,
+            wheel_radius_m=robot.kinematics.wheel_radius_m,
+            odom_width_m=robot.kinematics.odometry_width_m,
+        )
         self._dt = physics_dt_s
         self._faults = faults
         self.body = p.loadURDF(
@@ -178,7 +184,7 @@ class SimBase:
         self._pose = Pose2D(pos[0], pos[1], yaw)
         dt = self._dt
         self._odom = self._odom.compose(Pose2D(twist.vx * dt, twist.vy * dt, twist.wz * dt))
-        rims = wheel_speeds(twist.vx, twist.vy, twist.wz, self.robot.kinematics.wheel_distance_m)
+        rims = wheel_rim_speeds(twist, self._geometry)
         radius = self.robot.kinematics.wheel_radius_m
         for i, rim in enumerate(rims):
             self._wheel_dist[i] += rim * dt

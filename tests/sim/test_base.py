@@ -9,20 +9,9 @@ import pytest
 
 from gcvln.types import Pose2D, Twist
 from testbench.errors import BadInputError
-from testbench.sim.kinematics import body_twist, wheel_speeds
 from testbench.sim.simulation import Simulation
 
 from .helpers import hall_layout, room_layout, sim
-
-
-def test_kinematics_round_trip_and_pure_rotation() -> None:
-    L = 0.327
-    for twist in ((0.3, -0.2, 0.7), (0.0, 0.5, 0.0), (-0.4, 0.0, -1.2)):
-        assert body_twist(*wheel_speeds(*twist, L), L) == pytest.approx(twist)
-    assert wheel_speeds(0.0, 0.0, 1.0, L) == pytest.approx((L, L, L))
-    # Forward motion: the wheel at 180 degrees does not turn, the others turn opposite ways.
-    v0, v1, v2 = wheel_speeds(1.0, 0.0, 0.0, L)
-    assert v1 == pytest.approx(0.0) and v0 == pytest.approx(-v2)
 
 
 def test_velocity_reaches_command_at_the_acceleration_limit() -> None:
