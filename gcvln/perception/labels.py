@@ -1,7 +1,8 @@
 """Lexical label matching: synonyms, plurals and head nouns, no model needed.
 
 "couch" in an instruction and "sofa" from the detector name the same thing; "kitchen counters"
-reduces to its head noun "counter"; "armchair" is a kind of "chair" and scores a little lower.
+reduces to its head noun "counter"; "armchair" is a kind of "chair": related (a score between 0
+and the threshold) but not a match, since the world tells the two classes apart.
 """
 
 from __future__ import annotations
@@ -12,15 +13,40 @@ from collections.abc import Iterable, Mapping
 # Canonical class -> phrases meaning it (lower case, singular). The canonical names are the
 # testbench world's object classes.
 SYNONYMS: Mapping[str, tuple[str, ...]] = {
-    "door": ("doorway", "entrance", "entryway", "front door", "exit"),
+    "door": (
+        "door frame",
+        "entry",
+        "opening",
+        "doorway",
+        "entrance",
+        "entryway",
+        "front door",
+        "exit",
+    ),
     "chair": ("seat", "stool", "dining chair", "office chair"),
-    "armchair": ("arm chair", "recliner", "easy chair", "lounge chair", "club chair"),
+    "armchair": ("sofa chair", "arm chair", "recliner", "easy chair", "lounge chair", "club chair"),
     "table": ("dining table", "coffee table", "side table", "end table", "kitchen table"),
     "desk": ("writing desk", "office desk", "work desk", "workstation"),
     "sofa": ("couch", "settee", "loveseat", "love seat", "sectional", "divan"),
     "bed": ("bunk", "double bed", "mattress", "bedstead"),
-    "cabinet": ("cupboard", "wardrobe", "closet", "dresser", "chest of drawers", "drawers"),
-    "bookshelf": ("bookcase", "book shelf", "shelf", "shelves", "shelving", "book case"),
+    "cabinet": (
+        "sideboard",
+        "cupboard",
+        "wardrobe",
+        "closet",
+        "dresser",
+        "chest of drawers",
+        "drawers",
+    ),
+    "bookshelf": (
+        "shelving unit",
+        "bookcase",
+        "book shelf",
+        "shelf",
+        "shelves",
+        "shelving",
+        "book case",
+    ),
     "refrigerator": ("fridge", "freezer", "icebox", "ice box"),
     "counter": (
         "countertop",
@@ -32,7 +58,7 @@ SYNONYMS: Mapping[str, tuple[str, ...]] = {
         "bar",
     ),
     "sink": ("basin", "washbasin", "wash basin", "vanity"),
-    "toilet": ("wc", "lavatory", "commode", "loo"),
+    "toilet": ("toilet bowl", "wc", "lavatory", "commode", "loo"),
     "bathtub": ("tub", "bath", "bath tub", "jacuzzi"),
     "tv": ("television", "tv set", "television set", "telly", "monitor", "screen", "tv screen"),
     "plant": (
@@ -72,7 +98,15 @@ SYNONYMS: Mapping[str, tuple[str, ...]] = {
         "picture frame",
         "print",
     ),
-    "staircase": ("stairs", "stair", "stairway", "steps", "staircase", "flight of stairs"),
+    "staircase": (
+        "stairwell",
+        "stairs",
+        "stair",
+        "stairway",
+        "steps",
+        "staircase",
+        "flight of stairs",
+    ),
 }
 
 # Kinds of a broader class: (narrow, broad) pairs that match with a lower score.
@@ -170,14 +204,15 @@ def _build_index(synonyms: Mapping[str, Iterable[str]]) -> dict[str, str]:
 
 class LexicalMatcher:
     """LabelMatcher from a synonym table: 1.0 same class, `hypernym_score` for a kind of it
-    (armchair vs chair), `head_score` when only the head nouns agree, else 0."""
+    (armchair vs chair; below the threshold by default), `head_score` when only the head nouns
+    agree, else 0."""
 
     def __init__(
         self,
         synonyms: Mapping[str, Iterable[str]] | None = None,
         hypernyms: Mapping[str, str] | None = None,
         threshold: float = 0.7,
-        hypernym_score: float = 0.75,
+        hypernym_score: float = 0.6,
         head_score: float = 0.8,
     ) -> None:
         self._index = _build_index(SYNONYMS if synonyms is None else synonyms)

@@ -36,9 +36,26 @@ def test_lexical_plurals_head_nouns_and_kinds() -> None:
     assert m.matches("big wooden bookcase", "bookshelf")
     assert m.matches("trash bin", "trash_can")
     assert m.matches("garbage can", "trash_can")
-    assert 0.7 <= m.similarity("armchair", "chair") < 1.0
+    assert 0.0 < m.similarity("armchair", "chair") < 0.7  # related, but not the same class
+    assert not m.matches("armchair", "chair")
     assert m.similarity("office chair", "chair") == 1.0
     assert not m.matches("staircase", "chair")
+
+
+def test_every_word_of_the_asset_library_matches_its_label() -> None:
+    from testbench.world.assets import default_catalogue
+
+    m = LexicalMatcher()
+    misses = [
+        (word, c.label)
+        for c in default_catalogue()
+        for word in c.words
+        if not m.matches(word, c.label)
+    ]
+    assert misses == []
+    labels = default_catalogue().labels
+    cross = [(a, b) for a in labels for b in labels if a != b and m.matches(a, b)]
+    assert cross == []
 
 
 def test_normalisation() -> None:
