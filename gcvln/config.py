@@ -79,6 +79,21 @@ class AgentConfig:
     replan_period_s: float = 1.0
     stuck_timeout_s: float = 6.0
     sensor_timeout_s: float = 10.0
+    # Agent behaviour (project choices, gcvln/agent.py). A drive that ends on the reachable
+    # point nearest a blocked waypoint counts as arrived within this distance of it:
+    waypoint_accept_m: float = 1.0
+    # P1's reachable domain and frontiers keep this clearance beyond the footprint radius:
+    waypoint_clearance_m: float = 0.1
+    # No new 360-degree scan within this distance of an earlier scan position:
+    scan_skip_m: float = 1.0
+    # P1's objective as the agent shapes it (gcvln/agent_terms.py; feasible sets unchanged):
+    # weight of the waypoint edge's angle term when objects constrain the waypoint (1 = paper),
+    waypoint_angle_weight_with_objects: float = 0.0
+    # and a tie-break toward the shorter drive from the parent, objective units per metre.
+    tie_break_per_m: float = 0.01
+    # Distance baseline d of a "near" object's type 5 (project choice; paper's generic d above):
+    # "stop next to X" is this far from X's visible centre, where a one-camera map puts it.
+    near_distance_m: float = 1.0
 
     # Ablation switch and the seed for every random choice of the agent.
     ablation: Ablation = Ablation.NONE

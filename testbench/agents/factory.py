@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from gcvln.config import AgentConfig
@@ -30,7 +32,54 @@ def build_agent(
         return ReferenceAgent(
             ctx.world_to_odom(_reference_route(scenario, ctx, robot)), robot.spec()
         )
+    if kind in ("gcvln", "landmark"):
+        return _perceiving_agent(kind, scenario, robot, config, sim)
     raise BadInputError(f"agent kind '{kind}' is not available yet in this build")
+
+
+def _perceiving_agent(
+    kind: str,
+    scenario: Scenario,
+    robot: RobotModel,
+    config: AgentConfig,
+    sim: Simulation | None,
+) -> Agent:
+    """GC-VLN or the landmark baseline. They get no ground truth: the instruction, the config
+    (the scenario's ablation applied unless agent.params names one), the robot's spec, a
+    detector, a label matcher and their budget (config.budget_fraction of the limits)."""
+    from gcvln.agent import Budget, GcvlnAgent
+    from gcvln.baselines import LandmarkAgent
+    from gcvln.errors import GcvlnError
+    from gcvln.perception import make_label_matcher
+    from testbench.world.assets import default_catalogue
+
+    if sim is None:
+        raise BadInputError(f"agent '{kind}' needs a detector: run it in simulation")
+    if "ablation" not in scenario.agent.params:
+        config = replace(config, ablation=scenario.agent.ablation)
+    matcher = make_label_matcher(config)
+    from testbench.agents.sim_detector import FaultedSegmentationDetector
+
+    detector = FaultedSegmentationDetector(sim, matcher.matches)
+    budget = Budget.from_limits(
+        scenario.limits.time_s, scenario.limits.distance_m, config.budget_fraction
+    )
+    # The catalogue is the simulated detector's closed vocabulary (every class it could ever
+    # report), not the objects of this world.
+    vocabulary = default_catalogue().labels
+    spec = robot.spec()
+    try:
+        if kind == "landmark":
+            return LandmarkAgent(
+                scenario.instruction, spec, detector, config, matcher,
+                scenario.agent.decomposer, budget,
+            )  # fmt: skip
+        return GcvlnAgent(
+            scenario.instruction, spec, detector, config, matcher, scenario.agent.decomposer,
+            budget, vocabulary,
+        )  # fmt: skip
+    except GcvlnError as exc:
+        raise BadInputError(f"{scenario.name}: {exc}") from exc
 
 
 # The default reference path hugs obstacles at exactly the footprint radius; the reference

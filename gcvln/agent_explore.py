@@ -1,0 +1,134 @@
+"""Where the agent can go on its own map: the reachable domain of P1 and frontier points.
+
+Odom frame, metres. The reachable domain (method.md section 5) is every free or unknown cell that
+is not inside an obstacle inflated by the robot's footprint and is 8-connected to the robot's
+cell. Frontiers are reachable free cells next to unknown space; their clusters give the points an
+agent explores toward when an object is not seen yet.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+from scipy import ndimage
+
+from gcvln.geometry.grid import GridFrame
+from gcvln.mapping.occupancy import OccupancyGrid
+from gcvln.planning.fmm import nearest_cell, reachable_component
+from gcvln.types import FloatArray
+
+BoolArray = npt.NDArray[np.bool_]
+_EIGHT = np.ones((3, 3), dtype=bool)
+
+
+@dataclass(frozen=True, eq=False)
+class ReachableDomain:
+    """The connected passable region around the robot, as a predicate over (N, 2) points."""
+
+    frame: GridFrame
+    mask: BoolArray
+
+    def __call__(self, points: FloatArray) -> npt.NDArray[np.bool_]:
+        p = np.asarray(points, dtype=float).reshape(-1, 2)
+        if p.shape[0] == 0 or self.mask.size == 0:
+            return np.zeros(p.shape[0], dtype=bool)
+        cells = self.frame.to_cell(p)
+        inside = self.frame.inside(cells)
+        out = np.zeros(p.shape[0], dtype=bool)
+        c = cells[inside]
+        out[inside] = self.mask[c[:, 0], c[:, 1]]
+        return out
+
+
+def reachable_domain(
+    grid: OccupancyGrid,
+    robot_xy: tuple[float, float],
+    radius_m: float,
+    clearance_m: float = 0.0,
+    snap_m: float = 1.0,
+) -> ReachableDomain:
+    """Free or unknown cells outside the obstacles inflated by radius_m + clearance_m, connected
+    to the robot's cell through cells outside the radius_m inflation (so a narrow door still
+    connects; the robot's cell is snapped to the nearest passable one within snap_m).
+    Connectivity uses the radius less one map cell: thin door posts seen from afar come out
+    about a cell too thick and would seal a door the robot fits through."""
+    passable = ~grid.inflated(max(radius_m - grid.frame.cell_m, 0.0))
+    if passable.size == 0:
+        return ReachableDomain(grid.frame, passable)
+    cell = nearest_cell(passable, grid.frame, robot_xy, snap_m)
+    if cell is None:
+        return ReachableDomain(grid.frame, np.zeros_like(passable))
+    mask = reachable_component(passable, cell) & ~grid.inflated(radius_m + clearance_m)
+    return ReachableDomain(grid.frame, mask)
+
+
+@dataclass(frozen=True)
+class Frontier:
+    """A point to explore toward: a reachable free cell on the border of unknown space."""
+
+    xy: tuple[float, float]
+    size_cells: int
+    score: float
+
+
+def frontier_points(
+    grid: OccupancyGrid,
+    domain: ReachableDomain,
+    origin_xy: tuple[float, float],
+    r_max_m: float,
+    direction_rad: float | None,
+    avoid_xy: list[tuple[float, float]] | tuple[()] = (),
+    min_cluster_cells: int = 8,
+    min_distance_m: float = 1.0,
+    avoid_radius_m: float = 1.5,
+    limit: int = 4,
+) -> list[Frontier]:
+    """Frontier cluster points within r_max_m of origin_xy, best first.
+
+    Score: the cluster's size (log) plus twice the cosine between the stage's direction and the
+    direction from the origin (no direction: size alone); points nearer than min_distance_m to
+    the origin or within avoid_radius_m of `avoid_xy` (places already explored) are skipped.
+    """
+    if domain.mask.size == 0:
+        return []
+    free = grid.free & domain.mask
+    unknown = grid.unknown
+    near_unknown = ndimage.binary_dilation(unknown, structure=_EIGHT)
+    edge = free & near_unknown
+    labels, n = ndimage.label(edge, structure=_EIGHT)
+    if n == 0:
+        return []
+    frame = grid.frame
+    rows, cols = np.nonzero(labels)
+    ids = labels[rows, cols]
+    xy = frame.to_xy(np.stack([rows, cols], axis=-1))
+    out: list[Frontier] = []
+    ox, oy = origin_xy
+    for k in range(1, n + 1):
+        sel = ids == k
+        count = int(sel.sum())
+        if count < min_cluster_cells:
+            continue
+        pts = xy[sel]
+        centre = pts.mean(axis=0)
+        # The member cell nearest the centroid: a curved frontier's centroid may lie off it.
+        i = int(np.argmin(np.hypot(pts[:, 0] - centre[0], pts[:, 1] - centre[1])))
+        px, py = float(pts[i, 0]), float(pts[i, 1])
+        dist = math.hypot(px - ox, py - oy)
+        if dist > r_max_m or dist < min_distance_m:
+            continue
+        if any(math.hypot(px - a[0], py - a[1]) < avoid_radius_m for a in avoid_xy):
+            continue
+        score = math.log(count)
+        if direction_rad is not None:
+            score += (
+                2.0
+                * ((px - ox) * math.cos(direction_rad) + (py - oy) * math.sin(direction_rad))
+                / dist
+            )
+        out.append(Frontier((px, py), count, score))
+    out.sort(key=lambda f: (-f.score, f.xy))
+    return out[:limit]
