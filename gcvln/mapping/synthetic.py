@@ -90,15 +90,19 @@ def render(
     dirs = rays @ rot.T  # odom-frame direction per unit optical depth
     t_best = np.full(dirs.shape[0], np.inf)
     seg = np.full(dirs.shape[0], -1, dtype=np.int32)
+    axes = [np.ascontiguousarray(dirs[:, k]) for k in range(3)]
     with np.errstate(divide="ignore", invalid="ignore"):
-        t_floor = np.where(dirs[:, 2] < 0, -origin[2] / dirs[:, 2], np.inf)
+        t_floor = np.where(axes[2] < 0, -origin[2] / axes[2], np.inf)
         t_best = np.minimum(t_best, t_floor)
-        inv = 1.0 / dirs
+        inv = [1.0 / np.where(np.abs(d) < 1e-12, 1e-12, d) for d in axes]
         for box in boxes:
-            lo = (np.asarray(box.min_xyz) - origin) * inv
-            hi = (np.asarray(box.max_xyz) - origin) * inv
-            t_near = np.nanmax(np.minimum(lo, hi), axis=1)
-            t_far = np.nanmin(np.maximum(lo, hi), axis=1)
+            t_near = np.full(dirs.shape[0], -np.inf)
+            t_far = np.full(dirs.shape[0], np.inf)
+            for k in range(3):
+                t1 = (box.min_xyz[k] - origin[k]) * inv[k]
+                t2 = (box.max_xyz[k] - origin[k]) * inv[k]
+                np.maximum(t_near, np.minimum(t1, t2), out=t_near)
+                np.minimum(t_far, np.maximum(t1, t2), out=t_far)
             hit = (t_far >= t_near) & (t_near > 0) & (t_near < t_best)
             t_best[hit] = t_near[hit]
             seg[hit] = box.instance_id
