@@ -453,6 +453,8 @@ class LoopSettings:
     sensor_timeout_s: float = 10.0  # a sensor silent this long ends the run (fault)
     pose_hold_s: float = POSE_HOLD_S
     progress_period_s: float = 0.5
+    settle_s: float = 1.0  # after the zero: follow the pose until the base is at rest
+    settle_step_m: float = 0.001  # at rest: moved less than this between two control steps
 
 
 @dataclass(frozen=True)
@@ -483,6 +485,7 @@ class DriveTrace:
     camera_frames: int = 0
     held_still_steps: int = 0
     final_command: Twist = field(default_factory=Twist)
+    settle_s: float = 0.0  # how long the base took to come to rest after the zero
 
     @property
     def path_xy(self) -> FloatArray:
@@ -598,7 +601,48 @@ def drive(
         _zero(base)
         trace.final_command = getattr(base, "commanded", Twist())
         trace.duration_s = clock.now_s() - t0
+    _settle(devices, task, trace, settings, waiter, t0)
     return trace
+
+
+def _settle(
+    devices: Devices,
+    task: Task,
+    trace: DriveTrace,
+    settings: LoopSettings,
+    waiter: Waiter,
+    t0_s: float,
+) -> None:
+    """After the zero, follow the pose until the base is at rest (or settle_s passed) and end
+    the trace there: a real base coasts, and the metrics are about where it came to rest."""
+    clock = devices.clock
+    start_s = clock.now_s()
+    period_s = 1.0 / settings.control_rate_hz
+    last: PoseStamped | None = None
+
+    def service() -> bool:
+        with contextlib.suppress(RuntimeFault):  # a faulted base keeps itself stopped
+            devices.base.tick()
+        return True
+
+    try:
+        while clock.now_s() - start_s < settings.settle_s:
+            waiter.wait_until(clock.now_s() + period_s, service)
+            pose = devices.pose.read()
+            if pose is None:
+                continue
+            previous, last = last, pose
+            if previous is not None:
+                step_m = previous.pose.distance_to(pose.pose)
+                turn_rad = abs(math.remainder(pose.pose.yaw - previous.pose.yaw, 2 * math.pi))
+                if step_m < settings.settle_step_m and turn_rad < 2 * settings.settle_step_m:
+                    break
+    except (RuntimeFault, KeyboardInterrupt) as exc:
+        log.warning("stopped following the pose after the stop: %s", exc or type(exc).__name__)
+    trace.settle_s = clock.now_s() - start_s
+    if last is not None:
+        trace.stamps_s.append(clock.now_s() - t0_s)
+        trace.poses.append(task.to_start_frame(last.pose))
 
 
 def _silence(
@@ -812,6 +856,7 @@ def result_json(result: Result, trace: DriveTrace, hardware_file: str) -> dict[s
         pose_readings=trace.pose_readings,
         camera_frames=trace.camera_frames,
         held_still_steps=trace.held_still_steps,
+        settle_s=trace.settle_s,
     )
     return data
 

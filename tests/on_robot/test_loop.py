@@ -33,8 +33,14 @@ def test_drives_to_target_and_stops_with_zero() -> None:
         robot.close()
     assert trace.stop_reason == "stopped" and trace.agent_stopped and trace.fault is None
     # Start (1, 1) in the start frame plus about 1 m forward (stops at the first step past 1 m).
+    at_stop = trace.poses[-2]
+    assert 2.0 <= at_stop.x <= 2.03 and abs(at_stop.y - 1.0) < 1e-6
+    # Then it coasts (0.4 m/s, 1 m/s^2: about 0.08 m in 0.4 s); the trace ends at rest.
     final = trace.poses[-1]
-    assert 1.99 <= final.x <= 2.05 and abs(final.y - 1.0) < 1e-6
+    assert abs(final.x - (1.0 + robot.pose.pose.x)) < 1e-3
+    assert 0.06 <= final.x - at_stop.x <= 0.1
+    assert 0.35 <= trace.settle_s <= 0.6
+    assert robot.plant.measured() == Twist()
     assert trace.final_command == Twist()
     assert robot.rig.chassis.commanded_twist == Twist()
     # 20 Hz on the clock: consecutive observations 50 ms apart.
@@ -167,7 +173,8 @@ def test_limits_end_the_run(limits: dict[str, float], reason: str) -> None:
     if reason == "time_limit":
         assert 1.0 <= trace.duration_s <= 1.06
     else:
-        driven = float(np.linalg.norm(np.diff(trace.path_xy, axis=0), axis=1).sum())
+        # Measured up to the stop; the coasting after it comes on top.
+        driven = float(np.linalg.norm(np.diff(trace.path_xy[:-1], axis=0), axis=1).sum())
         assert 0.3 <= driven <= 0.33
 
 
