@@ -36,6 +36,7 @@ class OccupancyParams:
     min_points_per_cell: int = 1
     azimuth_bins: int = 1440
     grow_pad_m: float = 3.0
+    max_extent_m: float = 400.0  # a bad pose must not make the grid eat the memory
 
 
 class OccupancyGrid:
@@ -117,9 +118,22 @@ class OccupancyGrid:
         return out
 
     # --- growth ---------------------------------------------------------------------------
-    def ensure_covers(self, min_xy: tuple[float, float], max_xy: tuple[float, float]) -> None:
-        """Grow the arrays (by whole cells, keeping old cells' positions) to cover the box."""
+    def _check_extent(self, shape: tuple[int, int]) -> None:
         cell = self.params.cell_m
+        if max(shape) * cell > self.params.max_extent_m:
+            raise ValueError(
+                f"the map would grow to {shape[1] * cell:.0f} x {shape[0] * cell:.0f} m "
+                f"(max_extent_m {self.params.max_extent_m:.0f}): is the camera pose right?"
+            )
+
+    def ensure_covers(self, min_xy: tuple[float, float], max_xy: tuple[float, float]) -> None:
+        """Grow the arrays (by whole cells, keeping old cells' positions) to cover the box.
+
+        ValueError if the box is not finite or the grid would exceed max_extent_m on a side.
+        """
+        cell = self.params.cell_m
+        if not all(math.isfinite(v) for v in (*min_xy, *max_xy)):
+            raise ValueError(f"cannot grow the map to a non-finite box {min_xy} - {max_xy}")
         rows, cols = self.frame.shape
         if rows and cols:
             x0, x1, y0, y1 = self.frame.extent_xy
@@ -132,6 +146,7 @@ class OccupancyGrid:
             add_up = max(0, math.ceil((max_xy[1] - y1 + pad) / cell)) if max_xy[1] >= y1 else 0
             new_shape = (rows + add_down + add_up, cols + add_left + add_right)
             origin = (x0 - add_left * cell, y0 - add_down * cell)
+            self._check_extent(new_shape)
             logodds = np.zeros(new_shape, dtype=np.float32)
             observed = np.zeros(new_shape, dtype=bool)
             logodds[add_down : add_down + rows, add_left : add_left + cols] = self._logodds
@@ -146,6 +161,7 @@ class OccupancyGrid:
                 math.ceil((max_xy[0] + pad - ox) / cell) + 1,
             )
             origin = (ox, oy)
+            self._check_extent(new_shape)
             logodds = np.zeros(new_shape, dtype=np.float32)
             observed = np.zeros(new_shape, dtype=bool)
         log.debug("occupancy grid grows to %s cells, origin %s", new_shape, origin)
@@ -173,10 +189,14 @@ class OccupancyGrid:
         obstacle = keep & (h >= p.obstacle_min_height_m) & (h <= p.obstacle_max_height_m)
         floor = keep & (h < p.obstacle_min_height_m)
         reach = min(float(rng.max()), p.max_range_m)
-        self.ensure_covers(
-            (float(origin[0]) - reach - p.cell_m, float(origin[1]) - reach - p.cell_m),
-            (float(origin[0]) + reach + p.cell_m, float(origin[1]) + reach + p.cell_m),
-        )
+        try:
+            self.ensure_covers(
+                (float(origin[0]) - reach - p.cell_m, float(origin[1]) - reach - p.cell_m),
+                (float(origin[0]) + reach + p.cell_m, float(origin[1]) + reach + p.cell_m),
+            )
+        except ValueError as exc:
+            log.warning("frame not mapped: %s", exc)
+            return
         frame = self.frame
         shape = frame.shape
         n_cells = shape[0] * shape[1]
@@ -225,10 +245,14 @@ class OccupancyGrid:
 
     def mark_free_disc(self, center_xy: tuple[float, float], radius_m: float) -> None:
         """Mark a disc free and explored: where the robot stands there is no obstacle."""
-        self.ensure_covers(
-            (center_xy[0] - radius_m, center_xy[1] - radius_m),
-            (center_xy[0] + radius_m, center_xy[1] + radius_m),
-        )
+        try:
+            self.ensure_covers(
+                (center_xy[0] - radius_m, center_xy[1] - radius_m),
+                (center_xy[0] + radius_m, center_xy[1] + radius_m),
+            )
+        except ValueError as exc:
+            log.warning("footprint not marked free: %s", exc)
+            return
         f = self.frame
         lo = f.to_cell(np.array([center_xy[0] - radius_m, center_xy[1] - radius_m]))
         hi = f.to_cell(np.array([center_xy[0] + radius_m, center_xy[1] + radius_m]))

@@ -129,3 +129,16 @@ def test_nan_and_zero_depth_give_no_points() -> None:
     m = BevMap()
     m.update(replace(frame, depth_m=depth))
     assert m.grid.occupied.sum() == 0 and m.grid.explored.sum() == 0
+
+
+def test_absurd_pose_is_dropped_not_allocated() -> None:
+    g = OccupancyGrid()
+    pts = np.array([[2.0, 0.0, 0.5]], dtype=np.float32)
+    g.integrate(pts, (0.0, 0.0, 0.88))
+    shape = g.frame.shape
+    far = np.array([[1e7, 0.0, 0.5]], dtype=np.float32)
+    g.integrate(far, (1e7 - 2.0, 0.0, 0.88))  # a pose jump of 10 000 km
+    g.integrate(np.array([[np.nan, 0.0, 0.5]], dtype=np.float32), (np.nan, 0.0, 0.88))
+    assert g.frame.shape == shape
+    with pytest.raises(ValueError, match="max_extent_m"):
+        g.ensure_covers((0.0, 0.0), (1e6, 1.0))
