@@ -31,6 +31,7 @@ class NavStatus(str, enum.Enum):
     RECOVERING = "recovering"
     UNREACHABLE = "unreachable"  # arrived at the reachable point nearest a blocked goal
     FAILED = "failed"  # stuck after every recovery, or no passable cell near the robot
+    WAITING = "waiting"  # the pose is not usable (not finite): braking until it is
 
 
 @dataclass(frozen=True)
@@ -192,6 +193,9 @@ class LocalNavigator:
             return NavStep(self.follower.brake(stamp_s), NavStatus.IDLE, None)
         if self._failed:
             return NavStep(self.follower.brake(stamp_s), NavStatus.FAILED, self.plan)
+        if not all(math.isfinite(v) for v in (pose.x, pose.y, pose.yaw)):
+            log.warning("pose %s is not finite: braking", pose)
+            return NavStep(self.follower.brake(stamp_s), NavStatus.WAITING, self.plan)
         if self.params.clear_footprint_fraction > 0:
             grid.mark_free_disc(
                 (pose.x, pose.y), p.clear_footprint_fraction * self.robot.footprint_radius_m

@@ -143,3 +143,17 @@ def test_follower_stops_at_path_end_and_respects_zero_path() -> None:
     path = np.array([[0.0, 0.0], [0.2, 0.0]])
     assert f.command(Pose2D(0.0, 0.0, 0.0), path, 0.0).is_zero()
     assert f.command(Pose2D(), np.zeros((0, 2)), 0.1).is_zero()
+
+
+def test_non_finite_pose_brakes() -> None:
+    frame = GridFrame((0.0, 0.0), 0.05, (100, 100))
+    grid = OccupancyGrid.from_masks(frame, np.zeros(frame.shape, dtype=bool))
+    nav = LocalNavigator(ROBOT, AgentConfig())
+    nav.set_goal((4.0, 2.5))
+    moving = nav.step(Pose2D(1.0, 2.5, 0.0), 0.0, grid)
+    for k in range(1, 20):
+        moving = nav.step(Pose2D(1.0 + 0.02 * k, 2.5, 0.0), k * DT, grid)
+    assert moving.twist.vx > 0.3
+    out = nav.step(Pose2D(float("nan"), 2.5, 0.0), 20 * DT, grid)
+    assert out.status == NavStatus.WAITING
+    assert out.twist.vx < moving.twist.vx  # ramps down within the deceleration limit
