@@ -190,6 +190,8 @@ class GcvlnAgent:
         self._tree_events_seen = 0
         self._regions: list[RegionView] = []
         self._done: Done | None = None
+        self._instance_of: dict[int, Any] = {}  # tree branch id -> object instance id
+        self._refinements = 0
         self._emit(
             "decomposed",
             f"{len(graph.stages)} stages, order {' '.join(self.order)}",
@@ -279,10 +281,17 @@ class GcvlnAgent:
 
     def _drive_to(self, task: _DriveTask) -> None:
         self._task = task
+        final = task.purpose in ("final", "refine") or (
+            self.tree is not None and self.tree.current.level == len(self.order) - 1
+        )
+        tol = self.config.final_tolerance_m if final else self.config.waypoint_tolerance_m
+        follower = self.nav.follower
+        follower.params = dataclasses.replace(follower.params, goal_tolerance_m=tol)
         self.nav.set_goal(task.goal_xy)
         self.mode = Mode.FINAL if task.purpose == "final" else Mode.DRIVE
         self._emit("drive", f"{task.purpose} -> {task.node} at ({task.goal_xy[0]:.2f}, "
-                   f"{task.goal_xy[1]:.2f})", xy=list(task.goal_xy), purpose=task.purpose)  # fmt: skip
+                   f"{task.goal_xy[1]:.2f})", xy=list(task.goal_xy),
+                   purpose=task.purpose)  # fmt: skip
 
     def _drive(self, pose: Pose2D, t: float) -> Twist | None:
         task = self._task
@@ -309,11 +318,50 @@ class GcvlnAgent:
             return None
         self._emit("arrived", f"at {task.node} ({gap:.2f} m)", purpose=task.purpose)
         last = self.tree.current.level == len(self.order) - 1
+        if last and task.purpose in ("waypoint", "backtrack", "refine") and self._refine(pose):
+            return None
         if task.then == "scan" and not last and not self._scanned_near(pose):
             self._begin_scan(pose, t)
         else:
             self._decide(pose, t)
         return None
+
+    def _refine(self, pose: Pose2D) -> bool:
+        """Re-solve the last waypoint with its objects where the map now puts them (the approach
+        saw them closer and fuller); drive there if it moved. True when a drive started."""
+        assert self.tree is not None
+        if self._refinements >= self.config.final_refinements:
+            return False
+        self._refinements += 1
+        current = self.tree.current
+        coords = dict(self.tree.path_coords())
+        by_id = {i.instance_id: i for i in self.perception.map.objects.all_instances()}
+        for branch in self.tree.path(current):
+            inst = by_id.get(self._instance_of.get(branch.id, -1))
+            if inst is not None:
+                xy = inst.footprint_centre_xy
+                coords[branch.node] = (float(xy[0]), float(xy[1]))
+        node = self.k.node(current.node)
+        origin = coords[waypoint_name(node.stage - 1)]
+        constraints = self.k.bind(current.node, coords, self.start_yaw_rad)
+        if not any(c.terms for c in constraints):
+            return False
+        tic = time.perf_counter()
+        sols = solve_waypoint(
+            shape_objective(constraints, origin, self.config), origin, self.config,
+            self._domain(pose, origin), self.solver, self.config.seed + current.level,
+        )  # fmt: skip
+        self.planning_ms.append((time.perf_counter() - tic) * 1000.0)
+        if not sols:
+            return False
+        best = sols[0].xy
+        moved = math.dist(best, (pose.x, pose.y))
+        self._emit("refined", f"{current.node} re-solved at ({best[0]:.2f}, {best[1]:.2f}), "
+                   f"{moved:.2f} m away", node=current.node, xy=list(best))  # fmt: skip
+        if moved <= self.config.final_tolerance_m:
+            return False
+        self._drive_to(_DriveTask(best, "refine", current.node, "stop"))
+        return True
 
     def _scanned_near(self, pose: Pose2D) -> bool:
         return any(math.dist(s, (pose.x, pose.y)) <= self.config.scan_skip_m for s in self._scans)
@@ -450,7 +498,9 @@ class GcvlnAgent:
             self.matcher,
         )  # fmt: skip
         frontiers = self._frontiers(origin, direction, pose)
-        self.tree.add_solutions(level, sols, [f.xy for f in frontiers])
+        added = self.tree.add_solutions(level, sols, [f.xy for f in frontiers])
+        for branch, sol in zip(added, sols, strict=False):
+            self._instance_of[branch.id] = sol.candidate.instance_id
         self._emit(
             "solved",
             f"{name} ({ref.name}): {len(sols)} found, {len(frontiers)} frontiers",
@@ -463,7 +513,8 @@ class GcvlnAgent:
     def _frontiers(self, origin: XY, direction: float | None, pose: Pose2D) -> list[Frontier]:
         grid = self.perception.map.grid
         return frontier_points(
-            grid, self._domain(pose, origin), origin, self.config.r_max_m, direction, list(self._scans),
+            grid, self._domain(pose, origin), origin, self.config.r_max_m, direction,
+            list(self._scans),
             limit=self.config.exploration_branches,
         )  # fmt: skip
 

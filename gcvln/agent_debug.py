@@ -33,7 +33,7 @@ def save_debug_picture(
     got = agent.map_view() if hasattr(agent, "map_view") else None
     if got is not None:
         occ, frame = got
-        img = np.full(occ.shape + (3,), 0.75)
+        img = np.full((*occ.shape, 3), 0.75)
         img[occ == 0] = 1.0
         img[occ == 100] = 0.1
         x0, x1, y0, y1 = frame.extent_xy

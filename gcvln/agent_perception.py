@@ -9,9 +9,11 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Sequence
+from typing import Any
 
 from gcvln.agent_views import ObjectView, occupancy_values
 from gcvln.config import AgentConfig
+from gcvln.geometry.grid import GridFrame
 from gcvln.mapping.bev_map import BevMap, MapParams
 from gcvln.mapping.objects import ObjectInstance
 from gcvln.ports import Detector, LabelMatcher
@@ -57,7 +59,7 @@ class Perception:
     def confirmed(self) -> list[ObjectInstance]:
         return self.map.objects.query()
 
-    def map_view(self):  # type: ignore[no-untyped-def]
+    def map_view(self) -> tuple[Any, GridFrame]:
         grid = self.map.grid
         return occupancy_values(grid.occupied, grid.free), grid.frame
 

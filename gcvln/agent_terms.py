@@ -93,9 +93,8 @@ def shape_objective(
     tie_done = False
     for c in constraints:
         terms = list(c.terms)
-        if c.spec.role is EdgeRole.WAYPOINT:
-            if objects_constrain and weight < 1.0:
-                terms = [ScaledTerm(t, weight) if isinstance(t, AngleTerm) else t for t in terms]
+        if c.spec.role is EdgeRole.WAYPOINT and objects_constrain and weight < 1.0:
+            terms = [ScaledTerm(t, weight) if isinstance(t, AngleTerm) else t for t in terms]
         if config.tie_break_per_m > 0.0 and terms and not tie_done:
             reach = config.r_max_m + 1.0  # positive on the whole r_max disc
             terms.append(ShorterDriveTerm(origin_xy, reach, config.tie_break_per_m))

@@ -123,7 +123,7 @@ class LandmarkAgent:
         return self.nav.follower.brake(t)
 
     def _stop_distance(self) -> float:
-        return self.robot.footprint_radius_m + self.config.distance_m
+        return self.robot.footprint_radius_m + self.config.near_distance_m
 
     def _scan(self, pose: Pose2D, t: float) -> None:
         self.nav.cancel()

@@ -94,6 +94,10 @@ class AgentConfig:
     # Distance baseline d of a "near" object's type 5 (project choice; paper's generic d above):
     # "stop next to X" is this far from X's visible centre, where a one-camera map puts it.
     near_distance_m: float = 1.0
+    # The last waypoint: re-solved this many times on arrival with its objects where the map
+    # now puts them, and reached within this tolerance.
+    final_refinements: int = 1
+    final_tolerance_m: float = 0.2
 
     # Ablation switch and the seed for every random choice of the agent.
     ablation: Ablation = Ablation.NONE

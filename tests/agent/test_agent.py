@@ -1,0 +1,109 @@
+"""The GC-VLN agent on a scripted synthetic world (no simulator), and the hall end to end."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+from gcvln.agent import Budget, GcvlnAgent
+from gcvln.baselines import LandmarkAgent
+from gcvln.config import AgentConfig
+from gcvln.errors import InstructionError
+from gcvln.types import Stop
+from tests.agent.harness import ROBOT, SegDetector, box_at, room, run
+
+SOFA = 7
+LABELS = {SOFA: "sofa"}
+
+
+def _agent(text: str, time_s: float = 200.0, **params: object) -> GcvlnAgent:
+    config = AgentConfig().with_params(params)
+    return GcvlnAgent(text, ROBOT, SegDetector(LABELS), config, budget=Budget(time_s, 60.0))
+
+
+def test_no_stage_is_an_error_at_construction() -> None:
+    with pytest.raises(InstructionError):
+        _agent("hello there")
+
+
+def test_scan_turns_full_circle_in_place_before_solving() -> None:
+    world = [*room(8, 6), box_at(4.0, 0.0, 1.8, 0.8, 0.8, SOFA)]
+    agent = _agent("Stop next to the sofa.")
+    ep = run(agent, world, max_steps=400)
+    done = [e for e in ep.events if e["kind"] == "scan_done"]
+    assert done, [e["kind"] for e in ep.events]
+    assert done[0]["fields"]["turned_deg"] >= 355.0
+    first_solve = next(i for i, e in enumerate(ep.events) if e["kind"] == "solved")
+    assert first_solve > ep.events.index(done[0])
+    # The scan happens in place.
+    n_scan = int(done[0]["t_s"] * 20)
+    assert max(math.hypot(p.x, p.y) for p in ep.poses[:n_scan]) < 0.05
+    assert agent.perception.map.frames_integrated >= agent.config.scan_views
+
+
+def test_reaches_the_sofa_and_stops() -> None:
+    world = [*room(8, 6), box_at(4.0, 0.0, 1.8, 0.8, 0.8, SOFA)]
+    ep = run(_agent("Walk forward and stop next to the sofa."), world, max_steps=2400)
+    assert ep.action == Stop("stopped")
+    end = ep.poses[-1]
+    assert math.hypot(end.x - 4.0, end.y) < 2.0
+
+
+def _backtrack_world() -> list:
+    # The sofa stands to the right of the hall: "turn left ... sofa" has no solution from the
+    # first waypoints, so the tree backtracks.
+    return [*room(9, 7), box_at(3.0, -2.6, 1.6, 0.7, 0.8, SOFA)]
+
+
+@pytest.mark.slow
+def test_node_without_solution_backtracks() -> None:
+    text = "Walk forward. Turn left and stop next to the sofa."
+    ep = run(_agent(text, time_s=150.0), _backtrack_world(), max_steps=3600)
+    kinds = [e["kind"] for e in ep.events]
+    assert "tree_dead_end" in kinds
+    assert "tree_backtrack" in kinds
+    backtrack = next(e for e in ep.events if e["kind"] == "tree_backtrack")
+    assert "no solution" in backtrack["fields"]["reason"] or "failed" in backtrack["message"]
+
+
+@pytest.mark.slow
+def test_same_seed_same_decisions() -> None:
+    text = "Walk forward. Turn left and stop next to the sofa."
+
+    def decisions() -> list[tuple[str, str]]:
+        ep = run(_agent(text, time_s=60.0), _backtrack_world(), max_steps=900)
+        return [(e["kind"], e["message"]) for e in ep.events if e["kind"] != "arrived"]
+
+    a, b = decisions(), decisions()
+    assert len(a) > 5
+    assert a == b
+
+
+def test_missing_object_ends_on_the_search_bound() -> None:
+    world = room(8, 6)
+    agent = _agent("Go to the piano.", time_s=30.0)
+    max_steps = int(30.0 / 0.8 * 20) + 200  # the budget plus the final drive's margin
+    ep = run(agent, world, max_steps=max_steps)
+    assert ep.action == Stop("search_bound")
+    assert ep.steps < max_steps
+
+
+def test_landmark_baseline_stops_near_the_last_object() -> None:
+    world = [*room(8, 6), box_at(4.5, 1.0, 1.8, 0.8, 0.8, SOFA)]
+    agent = LandmarkAgent("Walk forward and stop next to the sofa.", ROBOT, SegDetector(LABELS))
+    ep = run(agent, world, max_steps=1600)
+    assert ep.action == Stop("stopped")
+    end = ep.poses[-1]
+    assert math.hypot(end.x - 4.5, end.y - 1.0) < 2.2
+
+
+@pytest.mark.slow
+def test_hall_end_to_end() -> None:
+    from testbench.runner.api import run as run_scenario
+
+    hall = Path(__file__).resolve().parents[2] / "scenarios" / "hall.yaml"
+    result = run_scenario(hall, agent__kind="gcvln", record=False, out_dir="/tmp/gcvln-hall-test")
+    assert result.success, (result.ne, result.stop_reason)
+    assert result.stop_reason == "stopped"
