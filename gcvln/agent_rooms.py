@@ -22,9 +22,10 @@ ROOM_PRIOR: dict[str, tuple[str, ...]] = {
     "office": ("desk", "bookshelf"),
 }
 
-# A room's extent is its marker objects' bounding box grown by this much (m): the robot standing
+# A room's extent is its marker objects' bounding box grown by this much (m; about half a room,
+# markers stand along its walls): the robot standing
 # inside it is already "in" the room.
-ROOM_MARGIN_M = 1.5
+ROOM_MARGIN_M = 2.5
 
 
 def room_key(name: str) -> str | None:
