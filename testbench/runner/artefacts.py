@@ -91,6 +91,9 @@ class EpisodeRecording:
         for i in range(self._samples, min(len(trace.path_xy), len(trace.stamps_s))):
             x, y = trace.path_xy[i]
             self.recorder.record_pose(trace.stamps_s[i], Pose2D(x, y, self._last.yaw))
+        frames = self.base.drain_frames()  # the zero and brake frames sent while closing
+        if frames:
+            self.recorder.record_base_frames(frames)
         t_end = trace.stamps_s[-1] if trace.stamps_s else 0.0
         self.recorder.record_stop(
             t_end,
