@@ -115,6 +115,9 @@ def run_episode(
         recorder = recorder_factory(ctx, sim, base, agent) if recorder_factory else None
         try:
             _loop(scenario, sim, base, agent, ctx, config, options, trace, progress, recorder)
+            solves = getattr(agent, "planning_ms", None)
+            if solves:  # the agent's own solve times, rather than every control step's
+                trace.planning_ms = [float(v) for v in solves]
         finally:
             base.close()
     finally:
