@@ -99,11 +99,11 @@ class BevMap:
             pixels = int(np.count_nonzero(det.mask))
             # Small or distant objects keep every pixel; big ones are thinned to ~max points.
             if pixels / (stride * row_stride) >= 4 * p.objects.min_points:
-                pts = image.select(det.mask)
+                pts = image.select(det.mask, det.box_xyxy)
             else:
                 if fine is None:
                     fine = backproject_image(frame, 1, p.min_depth_m, p.max_depth_m)
-                pts = fine.select(det.mask)
+                pts = fine.select(det.mask, det.box_xyxy)
             xyz = pts.xyz
             d = np.hypot(xyz[:, 0] - frame.camera_pose.position[0],
                          xyz[:, 1] - frame.camera_pose.position[1])  # fmt: skip

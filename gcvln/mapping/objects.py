@@ -99,11 +99,19 @@ class ObjectInstance:
 
     @property
     def extent_min_xyz(self) -> FloatArray:
-        return self.points_xyz.min(axis=0) - 0.5 * self.voxel_m
+        lo = self._cache.get("lo")
+        if lo is None:
+            lo = self.points_xyz.min(axis=0) - 0.5 * self.voxel_m
+            self._cache["lo"] = lo
+        return lo
 
     @property
     def extent_max_xyz(self) -> FloatArray:
-        return self.points_xyz.max(axis=0) + 0.5 * self.voxel_m
+        hi = self._cache.get("hi")
+        if hi is None:
+            hi = self.points_xyz.max(axis=0) + 0.5 * self.voxel_m
+            self._cache["hi"] = hi
+        return hi
 
     @property
     def footprint_xy(self) -> FloatArray:
@@ -211,7 +219,20 @@ class ObjectMap:
         coarse = voxel_keys(xyz, p.match_voxel_m)
         best: ObjectInstance | None = None
         best_overlap = 0.0
+        lo = xyz.min(axis=0) - p.match_voxel_m
+        hi = xyz.max(axis=0) + p.match_voxel_m
         for inst in self._instances.values():
+            # Cheap box test first: most instances are nowhere near this detection.
+            ilo, ihi = inst.extent_min_xyz, inst.extent_max_xyz
+            if (
+                ihi[0] < lo[0]
+                or ihi[1] < lo[1]
+                or ihi[2] < lo[2]
+                or ilo[0] > hi[0]
+                or ilo[1] > hi[1]
+                or ilo[2] > hi[2]
+            ):
+                continue
             if inst._coarse is None:
                 inst._coarse = voxel_keys(inst.points_xyz, p.match_voxel_m)
             inst_coarse = inst._coarse

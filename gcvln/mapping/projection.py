@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -76,21 +77,28 @@ class PointImage:
     width: int
     row_stride: int = 0  # 0: same as stride
 
-    def select(self, mask: npt.NDArray[np.bool_] | None = None, step: int = 1) -> PointCloud:
-        """The valid points (inside a full-resolution `mask`, if given; every `step`-th of the
-        strided pixels in each direction)."""
-        keep = self.valid
-        rs = self.row_stride or self.stride
+    def select(
+        self,
+        mask: npt.NDArray[np.bool_] | None = None,
+        box_xyxy: tuple[float, float, float, float] | None = None,
+    ) -> PointCloud:
+        """The valid points, inside a full-resolution `mask` if given. `box_xyxy` (pixels) is a
+        box known to hold the whole mask: only that window is scanned."""
+        rs, cs = self.row_stride or self.stride, self.stride
+        h, w = self.valid.shape
+        r0, r1, c0, c1 = 0, h, 0, w
+        if box_xyxy is not None:
+            x0, y0, x1, y1 = box_xyxy
+            r0, r1 = max(int(y0) // rs, 0), min(-(-math.ceil(y1) // rs), h)
+            c0, c1 = max(int(x0) // cs, 0), min(-(-math.ceil(x1) // cs), w)
+        keep = self.valid[r0:r1, c0:c1]
         if mask is not None:
-            keep = keep & mask[::rs, :: self.stride]
-        if step > 1:
-            keep = keep.copy()
-            sub = np.zeros_like(keep)
-            sub[::step, ::step] = True
-            keep &= sub
+            keep = keep & mask[r0 * rs : r1 * rs : rs, c0 * cs : c1 * cs : cs]
         rows, cols = np.nonzero(keep)
+        rows += r0
+        cols += c0
         xyz = np.stack([self.x[rows, cols], self.y[rows, cols], self.z[rows, cols]], axis=-1)
-        pixel_index = (rows.astype(np.int64) * rs) * self.width + cols * self.stride
+        pixel_index = (rows.astype(np.int64) * rs) * self.width + cols * cs
         return PointCloud(xyz, pixel_index)
 
 
