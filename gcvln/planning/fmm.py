@@ -152,7 +152,7 @@ def arrival_field(
 
 
 def descend(
-    field: ArrivalField, start_xy: tuple[float, float], step_cells: float = 0.8
+    field: ArrivalField, start_xy: tuple[float, float], step_cells: float = 1.0
 ) -> FloatArray:
     """Gradient descent on the arrival time from the start to the goal: points (N, 2) in metres.
 
@@ -352,7 +352,7 @@ class FmmPlanner:
         coarse = GridFrame(frame.origin_xy, frame.cell_m * k, (cr, cc))
         try:
             field = arrival_field(coarse, coarse_pass, goal_xy, coarse_speed, order=1)
-            path = descend(field, start_xy, step_cells=1.5)
+            path = descend(field, start_xy, step_cells=2.0)
         except ValueError:
             return None
         # Densify so consecutive points are at most one fine cell apart.
