@@ -26,8 +26,8 @@ robot:
   start: {at: [1.4, 3.0], yaw: 0}
 
 instruction: >
-  With the fireplace behind you, walk straight across the room towards the piano in front
-  of you and stop at the lamp next to it.
+  With the fireplace behind you, walk across the room with the piano in front of you
+  and stop at the lamp beside it.
 
 goal:
   at: [6.8, 4.2]
