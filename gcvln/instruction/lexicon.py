@@ -266,6 +266,10 @@ AMBIGUOUS_VERBS = {
     "use",
     "table",
     "close",
+    # -ing forms that name a place or a passage ("the wide opening", "the crossing")
+    "opening",
+    "clearing",
+    "crossing",
 }
 
 # Relation a verb gives its direct object ("exit the bedroom" -> through).

@@ -96,6 +96,9 @@ for _words, _rel in sorted(lx.PREPOSITIONS, key=lambda p: -len(p[0])):
     _PREPOSITIONS_BY_FIRST.setdefault(_words[0], []).append((_words, _rel))
 # Vague place nouns that name a place once modified ("the dining area", "the open space").
 _PLACE_HEADS = {"area", "space", "spot", "section", "level", "floor", "corner", "side"}
+# "the far end of X", "the other side of X": part nouns that put the place beyond X.
+_FAR_PARTS = {"end", "side"}
+_FAR_WORDS = {"far", "farther", "further", "farthest", "furthest", "other", "opposite"}
 _UNIT_NOT_OBJECT = set(lx.UNIT_TO_M) - {"step", "steps"}
 _PERCEIVE_VERBS = {"see", "notice", "spot", "look"}
 _LOCATIVE_PREPS = {"at", "by", "near", "beside", "next", "before", "in", "on", "after"}
@@ -510,7 +513,10 @@ class _ClauseReader:
         if node is not None and node.end == i and node.relation is None:
             node.relation = Relation.LEFT if sign > 0 else Relation.RIGHT
         elif node is not None and node.end == i:
-            pass  # an object that already has a stronger relation keeps it
+            # An object with a stronger relation keeps it; a passage on one side ("through the
+            # opening on the left") also says which way the stage goes.
+            if node.relation is Relation.THROUGH:
+                self._side_direction(sign)
         else:
             self._side_direction(sign)
         return j
@@ -575,6 +581,8 @@ class _ClauseReader:
             head = phrase.name.split()[-1]
             if head not in _PASSAGES and not phrase.room:
                 rel = Relation.NEAR  # "take the towel": a task, not a passage
+        if phrase.beyond and rel in (None, Relation.NEAR):
+            rel = Relation.PASS  # "stop at the far end of the table": beyond it, along the way
         copies = 1
         if rel is Relation.WEAVE and (phrase.count == 2 or phrase.plural):
             copies = 2
@@ -594,6 +602,8 @@ class _Phrase:
     plural: bool
     room: bool
     end: int
+    # "the far end of the table": the place lies beyond the object, not merely near it.
+    beyond: bool = False
 
 
 def _is_content(word: str) -> bool:
@@ -616,6 +626,7 @@ def _noun_phrase(t: list[str], i: int, start_is_noun: bool = False) -> _Phrase:
     count: int | None = None
     words: list[str] = []
     det_seen = False
+    beyond = far_word = False
     while j < n and len(words) < 6:
         w = t[j]
         nxt = t[j + 1] if j + 1 < n else ""
@@ -627,6 +638,7 @@ def _noun_phrase(t: list[str], i: int, start_is_noun: bool = False) -> _Phrase:
         if not words and w in lx.DETERMINERS:
             count = lx.COUNT_WORDS.get(w, count)
             det_seen = True
+            far_word = far_word or w in _FAR_WORDS
             j += 1
             continue
         if _NUMBER.match(w) and not words:
@@ -638,7 +650,10 @@ def _noun_phrase(t: list[str], i: int, start_is_noun: bool = False) -> _Phrase:
             break
         if w == "of" and words:
             if words[-1] in lx.PART_NOUNS:
+                far_word = far_word or any(w in _FAR_WORDS for w in words)
+                beyond = beyond or (words[-1] in _FAR_PARTS and far_word)
                 words = []
+                far_word = False
                 j += 1
                 continue
             # "a picture of a bicycle": the complement describes the object, it is not one.
@@ -694,7 +709,7 @@ def _noun_phrase(t: list[str], i: int, start_is_noun: bool = False) -> _Phrase:
     head = words[-1]
     room = head in lx.ROOM_WORDS or name in lx.ROOM_WORDS or head.endswith("room")
     plural = head.endswith("s") and not head.endswith("ss") and head not in ("stairs", "glass")
-    return _Phrase(name, ordinal, count, plural, room, max(j, i + 1))
+    return _Phrase(name, ordinal, count, plural, room, max(j, i + 1), beyond)
 
 
 def _singular(name: str) -> str:

@@ -396,3 +396,48 @@ def test_deterministic_and_round_trips() -> None:
 )
 def test_verb_like_nouns(text: str, expected: list[str]) -> None:
     assert graph(text).object_names == expected
+
+
+# -- passages named by -ing nouns, sides of passages, far ends ------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("Go through the wide opening.", [("wide opening", Relation.THROUGH)]),
+        ("Walk through the opening and stop.", [("opening", Relation.THROUGH)]),
+        ("Cross the pedestrian crossing.", [("pedestrian crossing", Relation.THROUGH)]),
+    ],
+)
+def test_ing_nouns_of_passages_are_objects(text: str, expected: list[tuple[str, Relation]]) -> None:
+    assert nodes(text) == expected
+
+
+@pytest.mark.parametrize(
+    ("text", "side"),
+    [
+        ("Walk through the opening on the left.", Direction.LEFT),
+        ("Go through the narrow doorway on your right.", Direction.RIGHT),
+    ],
+)
+def test_a_passage_on_one_side_keeps_the_passage_and_sets_the_direction(
+    text: str, side: Direction
+) -> None:
+    g = graph(text)
+    assert len(g.stages) == 1
+    assert g.stages[0].direction is side
+    assert [n.relation for n in g.stages[0].nodes] == [Relation.THROUGH]
+
+
+@pytest.mark.parametrize(
+    ("text", "name", "relation"),
+    [
+        ("Stop at the far end of the table.", "table", Relation.PASS),
+        ("Stand at the other end of the couch.", "couch", Relation.PASS),
+        ("Wait at the far side of the dining table.", "dining table", Relation.PASS),
+        ("Stop at the near end of the counter.", "counter", Relation.NEAR),
+        ("Go to the end of the table.", "table", Relation.NEAR),
+    ],
+)
+def test_far_end_of_an_object_lies_beyond_it(text: str, name: str, relation: Relation) -> None:
+    assert nodes(text) == [(name, relation)]
