@@ -37,10 +37,8 @@ goal:
 limits:
   time_s: 240
 
-# The reference agent drives the reference path (the upper bound); the GC-VLN agent
-# (kind: gcvln) replaces it here once it is wired into the runner.
 agent:
-  kind: reference
+  kind: gcvln
 
 expect:
   success: true

@@ -41,10 +41,8 @@ sensors:
   camera: {width: 320, height: 200, rate_hz: 5, depth_noise: true}
   pose: {drift_per_m: 0.01}
 
-# The reference agent drives the reference path (the upper bound); the GC-VLN agent
-# (kind: gcvln) replaces it here once it is wired into the runner.
 agent:
-  kind: reference
+  kind: gcvln
 
 expect:
   success: true

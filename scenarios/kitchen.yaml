@@ -35,10 +35,8 @@ goal:
   at: [9.3, 2.5]
   radius: 1.0
 
-# The reference agent drives the reference path (the upper bound); the GC-VLN agent
-# (kind: gcvln) replaces it here once it is wired into the runner.
 agent:
-  kind: reference
+  kind: gcvln
 
 expect:
   success: true
