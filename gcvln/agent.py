@@ -36,7 +36,6 @@ from gcvln.agent_explore import Frontier, ReachableDomain, frontier_points, reac
 from gcvln.agent_perception import Perception
 from gcvln.agent_rooms import room_key, room_markers, room_region
 from gcvln.agent_scan import ScanBehaviour
-from gcvln.agent_terms import shape_objective
 from gcvln.agent_views import (
     BacktrackView,
     ObjectView,
@@ -49,7 +48,6 @@ from gcvln.config import AgentConfig
 from gcvln.errors import GcvlnError
 from gcvln.graph import (
     ConstraintType,
-    EdgeRole,
     GraphConstraint,
     NodeKind,
     build_graph_constraint,
@@ -58,7 +56,7 @@ from gcvln.graph import (
 )
 from gcvln.instruction.base import Decomposer
 from gcvln.instruction.factory import make_decomposer
-from gcvln.instruction.graph import InstructionGraph, Relation
+from gcvln.instruction.graph import InstructionGraph
 from gcvln.perception import make_label_matcher
 from gcvln.planning.navigator import LocalNavigator, NavStatus
 from gcvln.ports import Detector, LabelMatcher
@@ -105,18 +103,6 @@ class Budget:
         )
 
 
-def _near_distance(k: GraphConstraint, config: AgentConfig) -> GraphConstraint:
-    """config.near_distance_m as d of every "near" object's type 5 (stated distances stay)."""
-    constraints = tuple(
-        dataclasses.replace(c, distance_m=config.near_distance_m)
-        if c.role is EdgeRole.OBJECT and c.relation is Relation.NEAR
-        and c.ctype is ConstraintType.DISTANCE
-        else c
-        for c in k.constraints
-    )  # fmt: skip
-    return dataclasses.replace(k, constraints=constraints)
-
-
 class GcvlnAgent:
     """Algorithm 1 over the agent's ports. See the module docstring for the behaviour.
 
@@ -152,8 +138,7 @@ class GcvlnAgent:
             dec = make_decomposer(decomposer) if isinstance(decomposer, str) else decomposer
             graph = dec.decompose(instruction)
         self.graph = graph
-        self.k: GraphConstraint = _near_distance(build_graph_constraint(graph, self.config),
-                                                 self.config)  # fmt: skip
+        self.k: GraphConstraint = build_graph_constraint(graph, self.config)
         self.order = sort_graph_constraint(self.k)
         self._events: list[dict[str, Any]] = []
         self._now_s = 0.0
@@ -348,7 +333,7 @@ class GcvlnAgent:
             return False
         tic = time.perf_counter()
         sols = solve_waypoint(
-            shape_objective(constraints, origin, self.config), origin, self.config,
+            constraints, origin, self.config,
             self._domain(pose, origin), self.solver, self.config.seed + current.level,
         )  # fmt: skip
         self.planning_ms.append((time.perf_counter() - tic) * 1000.0)
@@ -443,9 +428,8 @@ class GcvlnAgent:
                        node=name, solutions=[list(origin)])  # fmt: skip
             return
         domain = self._domain(pose, origin)
-        shaped = shape_objective(constraints, origin, self.config)
         sols = solve_waypoint(
-            shaped, origin, self.config, domain, self.solver, self.config.seed + level
+            constraints, origin, self.config, domain, self.solver, self.config.seed + level
         )
         self.tree.add_solutions(level, sols)
         self._emit(

@@ -86,14 +86,16 @@ class AgentConfig:
     waypoint_clearance_m: float = 0.1
     # No new 360-degree scan within this distance of an earlier scan position:
     scan_skip_m: float = 1.0
-    # P1's objective as the agent shapes it (gcvln/agent_terms.py; feasible sets unchanged):
-    # weight of the waypoint edge's angle term when objects constrain the waypoint (1 = paper),
+    # P1's objective as solve_waypoint/solve_node shape it (gcvln/solver/shaping.py; feasible
+    # sets unchanged; the agent and `testbench plan` alike). False = the paper's plain objective.
+    objective_shaping: bool = True
+    # Weight of the waypoint edge's angle term when objects constrain the waypoint (1 = paper),
     waypoint_angle_weight_with_objects: float = 0.0
-    # and a tie-break toward the shorter drive from the parent, objective units per metre.
+    # and a tie-break toward the shorter drive from the parent, objective units per m (0 = paper).
     tie_break_per_m: float = 0.01
-    # Distance baseline d of a "near" object's type 5 (project choice; paper's generic d above):
-    # "stop next to X" is this far from X's visible centre, where a one-camera map puts it.
-    near_distance_m: float = 1.0
+    # Distance baseline d of a "near" object's type 5 (built into K by build_graph_constraint,
+    # so the agent and `testbench plan` agree). Paper: the generic d, 1.5 m.
+    near_distance_m: float = 1.5
     # The last waypoint: re-solved this many times on arrival with its objects where the map
     # now puts them, and reached within this tolerance.
     final_refinements: int = 1
@@ -123,6 +125,12 @@ class AgentConfig:
 
 def _coerce(name: str, type_name: str, value: Any) -> Any:
     try:
+        if type_name == "bool":
+            if isinstance(value, bool):
+                return value
+            if isinstance(value, str) and value.lower() in ("true", "false", "1", "0"):
+                return value.lower() in ("true", "1")
+            raise ValueError
         if type_name == "float":
             if isinstance(value, bool):
                 raise ValueError

@@ -276,7 +276,8 @@ def _target_constraint(
         ref.relation,
         heading_offset_deg=stage.heading_offset_deg,
         angle_tolerance_deg=config.angle_tolerance_deg,
-        distance_m=config.distance_m,
+        # "stop next to X": near objects take their own d (config.near_distance_m; paper 1.5 m).
+        distance_m=config.near_distance_m if ref.relation is Relation.NEAR else config.distance_m,
         distance_tolerance_m=config.distance_tolerance_m,
         halfplane=rule.halfplane,
     )

@@ -11,6 +11,7 @@ from gcvln.solver.node import NodeSolve, direction_frontiers, solve_node
 from gcvln.solver.objects import LabelMatch, ObjectCandidate, ObjectSolution, solve_object
 from gcvln.solver.problem import Reachable, WaypointProblem, WaypointSolution, WaypointSolver
 from gcvln.solver.raster import RandomFeasibleSolver, RasterSolver
+from gcvln.solver.shaping import shape_objective
 from gcvln.solver.slsqp import SlsqpSolver
 
 SOLVERS: dict[str, Callable[[AgentConfig], WaypointSolver]] = {
@@ -52,8 +53,10 @@ def solve_waypoint(
     solver: WaypointSolver | None = None,
     rng_seed: int | None = None,
 ) -> list[WaypointSolution]:
-    """Up to config.max_solutions solutions of P1, best first; [] when infeasible."""
-    problem = waypoint_problem(constraints, origin_xy, config, reachable, rng_seed)
+    """Up to config.max_solutions solutions of P1, best first; [] when infeasible. The objective
+    is shaped as config says (gcvln.solver.shaping), measured from origin_xy."""
+    shaped = shape_objective(constraints, origin_xy, config)
+    problem = waypoint_problem(shaped, origin_xy, config, reachable, rng_seed)
     return (solver or make_waypoint_solver(config)).solve(problem)
 
 
@@ -72,6 +75,7 @@ __all__ = [
     "WaypointSolver",
     "direction_frontiers",
     "make_waypoint_solver",
+    "shape_objective",
     "solve_node",
     "solve_object",
     "solve_waypoint",

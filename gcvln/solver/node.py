@@ -20,6 +20,7 @@ from gcvln.graph.library import XY, BoundConstraint, Constraint, ConstraintType,
 from gcvln.solver.objects import ObjectCandidate, ObjectSolution, solve_object
 from gcvln.solver.problem import Reachable, WaypointProblem, WaypointSolution, WaypointSolver
 from gcvln.solver.raster import RasterSolver
+from gcvln.solver.shaping import shape_objective
 
 
 @dataclass(frozen=True)
@@ -48,15 +49,17 @@ def solve_node(
 ) -> NodeSolve:
     """Solve node `name` of K from the solved `coords` of its path (tree.path_coords()).
 
-    robot_xy: where the robot stands (tree.drive_point()): r_max and the object search range
-    are measured from it. objects/rooms: the candidates on the caller's map (rooms for
-    nodes with ObjectRef.room). matcher: LabelMatcher, callable or None (exact labels).
+    robot_xy: where the robot stands (tree.drive_point()): r_max, the object search range and
+    the objective's shorter-drive tie-break (config.objective_shaping) are measured from it.
+    objects/rooms: the candidates on the caller's map (rooms for nodes with ObjectRef.room).
+    matcher: LabelMatcher, callable or None (exact labels).
     """
     node = k.node(name)
     bound = k.bind(name, coords, start_yaw_rad)
     found: tuple[WaypointSolution | ObjectSolution, ...]
     if node.kind is NodeKind.WAYPOINT:
-        problem = WaypointProblem.from_config(bound, robot_xy, config, reachable, rng_seed)
+        shaped = shape_objective(bound, robot_xy, config)
+        problem = WaypointProblem.from_config(shaped, robot_xy, config, reachable, rng_seed)
         found = tuple(solver.solve(problem))
     else:
         ref = node.ref
