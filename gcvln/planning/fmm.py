@@ -284,11 +284,14 @@ def _steepest_neighbour(
     return frame.to_xy(np.array(best))
 
 
-def reachable_component(passable: BoolArray, cell: tuple[int, int]) -> BoolArray:
-    """The 8-connected passable region containing `cell` (empty if the cell is blocked)."""
+def reachable_component(
+    passable: BoolArray, cell: tuple[int, int], eight: bool = True
+) -> BoolArray:
+    """The 8-connected (eight=False: 4-connected) passable region containing `cell` (empty if
+    the cell is blocked)."""
     if not passable[cell]:
         return np.zeros_like(passable)
-    labels, _ = ndimage.label(passable, structure=_EIGHT)
+    labels, _ = ndimage.label(passable, structure=_EIGHT if eight else None)
     return labels == labels[cell]
 
 
@@ -386,7 +389,9 @@ class FmmPlanner:
         if start_cell is None:
             log.info("no passable cell within %.2f m of the start %s", self.start_snap_m, start_xy)
             return None
-        component = reachable_component(passable, start_cell)
+        # 4-connected: the fast march does not cross a diagonal-only gap between two cells, so
+        # a goal beyond one would leave the start with no finite arrival time.
+        component = reachable_component(passable, start_cell, eight=False)
         goal_cell = _cell_of(frame, goal_xy)
         snapped = not (frame.inside(np.asarray(goal_cell)) and component[goal_cell])
         goal = goal_xy
@@ -417,7 +422,11 @@ class FmmPlanner:
                     field = None
         if field is None:
             field = arrival_field(frame, component, goal, speed, order=self.order)
-        path = descend(field, start_on)
+        try:
+            path = descend(field, start_on)
+        except ValueError:  # defensive: no finite arrival time at the start after all
+            log.info("no path from %s to %s on this map", start_xy, goal)
+            return None
         if start_on != start_xy:
             path = np.vstack([np.asarray(start_xy, dtype=float)[None, :], path])
         return Plan(path, (float(goal[0]), float(goal[1])), snapped, field.at(start_on))
