@@ -477,9 +477,12 @@ class GcvlnAgent:
                 )
                 for i in self.perception.confirmed()
             ]
+        # The search range is measured from where the robot stands (as solve_node does for
+        # `testbench plan`): after exploring toward it, an object beyond r_max of the stage's
+        # start is in range; the search constraints themselves stay bound to the stage's start.
         sols = solve_object(
-            ref.name, constraints, candidates, origin, self.config, direction, ref.ordinal,
-            self.matcher,
+            ref.name, constraints, candidates, self.tree.drive_point(), self.config, direction,
+            ref.ordinal, self.matcher,
         )  # fmt: skip
         frontiers = self._frontiers(origin, direction, pose)
         added = self.tree.add_solutions(level, sols, [f.xy for f in frontiers])
