@@ -96,6 +96,9 @@ class AgentConfig:
     # Distance baseline d of a "near" object's type 5 (built into K by build_graph_constraint,
     # so the agent and `testbench plan` agree). Paper: the generic d, 1.5 m.
     near_distance_m: float = 1.5
+    # "Into the kitchen" (a room node with relation through): type 5 around the room's centre
+    # (project choice: arrive in the room) instead of method.md's type 3 beyond it (False).
+    room_through_as_near: bool = True
     # The last waypoint: re-solved this many times on arrival with its objects where the map
     # now puts them, and reached within this tolerance.
     final_refinements: int = 1

@@ -266,9 +266,14 @@ def _target_constraint(
 ) -> Constraint:
     rule = rule_for(ref.relation)
     assert rule.target_type is not None
-    parents = (w_prev, name) if rule.target_type is ConstraintType.THROUGH else (name, w_prev)
+    ctype = rule.target_type
+    if ref.room and ctype is ConstraintType.THROUGH and config.room_through_as_near:
+        # "into the kitchen": a room's centre (from its marker objects, which stand along its
+        # walls) is no passage to continue through; type 3 beyond it lands behind the far wall.
+        ctype = ConstraintType.DISTANCE
+    parents = (w_prev, name) if ctype is ConstraintType.THROUGH else (name, w_prev)
     return Constraint(
-        rule.target_type,
+        ctype,
         w,
         parents,
         t,

@@ -1,4 +1,4 @@
-"""P1's objective shaping (gcvln.solver.shaping): same feasible set, its own optimum, a switch."""
+"""Project choices in P1 and K: objective shaping (gcvln.solver.shaping) and rooms entered."""
 
 from __future__ import annotations
 
@@ -71,3 +71,14 @@ def test_switch_off_is_the_papers_objective() -> None:
 def test_bool_switch_from_scenario_params() -> None:
     assert AgentConfig().with_params({"objective_shaping": "false"}).objective_shaping is False
     assert AgentConfig().with_params({"objective_shaping": True}).objective_shaping is True
+
+
+def test_into_a_room_is_type_5_around_it_unless_switched_off() -> None:
+    from gcvln.graph import build_graph_constraint
+    from gcvln.instruction import make_decomposer
+
+    g = make_decomposer("rules").decompose("Walk into the kitchen and stop by the fridge.")
+    for flag, expected in ((True, ConstraintType.DISTANCE), (False, ConstraintType.THROUGH)):
+        k = build_graph_constraint(g, AgentConfig(room_through_as_near=flag))
+        room = [c for c in k.constraints if c.child == "w1" and c.role is EdgeRole.OBJECT]
+        assert [c.ctype for c in room] == [expected]
