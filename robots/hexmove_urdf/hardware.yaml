@@ -31,3 +31,21 @@ pose:
 control:
   rate_hz: 20                      # agent control rate on the wall clock
   startup_timeout_s: 5             # base ready, first pose and first frame within this
+
+# What the gcvln and landmark agents detect objects with (the reference agent does not look).
+# A Grounded-SAM-2-style server, open vocabulary (prompted with the instruction's object names;
+# protocol: POST {url}/detect, see gcvln/perception/http_detector.py). Before anything moves it
+# must answer one request with a tiny image, or the run stops there (exit 3).
+detector:
+  backend: http                    # http | torchscript
+  url: http://127.0.0.1:8000       # the server's base URL
+  timeout_s: 5                     # wait per request
+  retries: 2                       # requests repeated after a failure (then the run ends: fault)
+# Or a TorchScript model in this process (pip install 'gcvln-testbench[embed]'); its class names
+# are a closed vocabulary. The file must load before anything moves (exit 2 if not).
+# detector:
+#   backend: torchscript
+#   path: models/detector.pt       # relative to this file's folder
+#   class_names: [sofa, chair, table, door]   # default: the model's class_names attribute
+#   device: cpu                    # torch device: cpu | cuda | cuda:0
+#   score_threshold: 0.3           # detections below this score are dropped

@@ -1,8 +1,9 @@
-"""The `--hardware` config (hardware.yaml): which base, camera and pose drivers, strictly typed.
+"""The `--hardware` config (hardware.yaml): which base, camera, pose and detector, strictly typed.
 
 Every problem is reported as `FILE:LINE: key.path: message` (unknown keys with a did-you-mean),
 all of them at once, as a BadInputError (exit 2). The backends' own options are passed to the
-HAL registry (`open_base`, `open_camera`, `open_pose`) unchanged.
+HAL registry (`open_base`, `open_camera`, `open_pose`) unchanged. The optional `detector` is
+what the perceiving agents (gcvln, landmark) see with on the robot.
 """
 
 from __future__ import annotations
@@ -11,11 +12,13 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError, model_validator
+from pydantic import Field, Strict, ValidationError, field_validator
 from pydantic_core import PydanticCustomError
 
 from testbench.errors import BadInputError
-from testbench.scenario.models import did_you_mean
+
+# The scenario format's strict base: frozen, unknown keys reported with a did-you-mean.
+from testbench.scenario.models import _Strict, did_you_mean
 from testbench.scenario.source import Issue, Path_, Source, YamlSyntaxError, parse_yaml
 
 HARDWARE_FORMAT = "testbench-hardware/v1"
@@ -24,27 +27,9 @@ Int = Annotated[int, Strict()]
 Str = Annotated[str, Strict()]
 Bool = Annotated[bool, Strict()]
 PositiveInt = Annotated[int, Strict(), Field(gt=0)]
+NonNegativeInt = Annotated[int, Strict(), Field(ge=0)]
 Positive = Annotated[float, Strict(), Field(gt=0.0)]
-
-
-class _Strict(BaseModel):
-    """Frozen, no unknown keys (reported with the closest known key)."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
-
-    @model_validator(mode="before")
-    @classmethod
-    def _known_keys(cls, data: Any) -> Any:
-        if isinstance(data, dict):
-            allowed = [f.alias or name for name, f in cls.model_fields.items()]
-            for key in data:
-                if key not in allowed:
-                    raise PydanticCustomError(
-                        "unknown_key",
-                        "unknown key '{key}'{hint}",
-                        {"key": str(key), "hint": did_you_mean(str(key), allowed)},
-                    )
-        return data
+Fraction = Annotated[float, Strict(), Field(ge=0.0, le=1.0)]
 
 
 class CanBase(_Strict):
@@ -122,7 +107,49 @@ class ControlConfig(_Strict):
     )
 
 
+class HttpDetectorConfig(_Strict):
+    """A Grounded-SAM-2-style detection server (POST {url}/detect, open vocabulary)."""
+
+    backend: Literal["http"]
+    url: Str = Field(description="the server's base URL, e.g. http://127.0.0.1:8000")
+    timeout_s: Positive = Field(5.0, description="wait per request, s")
+    retries: NonNegativeInt = Field(2, description="requests repeated after a failure")
+
+    @field_validator("url")
+    @classmethod
+    def _http_url(cls, url: str) -> str:
+        if not url.startswith(("http://", "https://")) or len(url.split("://", 1)[1]) == 0:
+            raise PydanticCustomError("url_scheme", "must start with http:// or https://")
+        return url
+
+    def where(self) -> str:
+        return f"http {self.url} (timeout {self.timeout_s:g} s, {self.retries} retries)"
+
+
+class TorchScriptDetectorConfig(_Strict):
+    """A scripted detection model run in-process (torch: the `embed` extra)."""
+
+    backend: Literal["torchscript"]
+    path: Str = Field(description="the .pt file; relative paths start at this file's folder")
+    class_names: list[Str] | None = Field(
+        None, description="the model's classes (default: its class_names attribute)"
+    )
+    device: Str = Field("cpu", description="torch device: cpu, cuda, cuda:0, ...")
+    score_threshold: Fraction = Field(0.3, description="detections below this are dropped")
+
+    def resolved_path(self, config_dir: Path) -> Path:
+        """The model file, a relative `path` taken from `config_dir` (the config's folder)."""
+        p = Path(self.path).expanduser()
+        return p if p.is_absolute() else config_dir / p
+
+    def where(self) -> str:
+        return f"torchscript {self.path} on {self.device} (score >= {self.score_threshold:g})"
+
+
 BaseConfig = Annotated[CanBase | SerialBase, Field(discriminator="backend")]
+DetectorConfig = Annotated[
+    HttpDetectorConfig | TorchScriptDetectorConfig, Field(discriminator="backend")
+]
 
 
 class HardwareConfig(_Strict):
@@ -134,14 +161,23 @@ class HardwareConfig(_Strict):
     camera: OrbbecCameraConfig
     pose: RealsensePoseConfig
     control: ControlConfig = Field(default_factory=lambda: ControlConfig.model_validate({}))
+    detector: DetectorConfig | None = Field(
+        None, description="what gcvln and landmark agents detect objects with"
+    )
 
     _source_name: str = "<string>"
+
+    @property
+    def config_dir(self) -> Path:
+        """The folder of the file this config was read from (relative paths start there)."""
+        return Path(self._source_name).parent
 
 
 BACKEND_KINDS: dict[str, tuple[str, ...]] = {
     "base": ("can", "serial"),
     "camera": ("orbbec",),
     "pose": ("realsense",),
+    "detector": ("http", "torchscript"),
 }
 
 
@@ -247,6 +283,7 @@ _EXPECTED = {
     "bool_type": "true or false",
     "bool_parsing": "true or false",
     "string_type": "text",
+    "list_type": "a list",
     "dict_type": "a mapping of keys",
     "model_type": "a mapping of keys",
     "model_attributes_type": "a mapping of keys",
@@ -298,10 +335,13 @@ __all__ = [
     "HARDWARE_FORMAT",
     "CanBase",
     "ControlConfig",
+    "DetectorConfig",
     "HardwareConfig",
+    "HttpDetectorConfig",
     "OrbbecCameraConfig",
     "RealsensePoseConfig",
     "SerialBase",
+    "TorchScriptDetectorConfig",
     "load_hardware_config",
     "parse_hardware_config",
 ]

@@ -1,0 +1,112 @@
+"""On-robot runs (`testbench run SCENARIO --hardware CONFIG`): real base, camera and pose sensor.
+
+The scenario's `robot.start` is where the robot stands: the odom frame's origin (REP-105), so
+goal, reference path and metrics are in the scenario's own frame ("the start frame") and the
+pose source's odom poses are mapped into it by the start pose. No world is needed, and none is
+used: the navigation error is the Euclidean distance from the final pose to the goal (no
+geodesic without a map), the path is the pose trace, collisions are not measured (a bump stops
+the base as a fault).
+
+Order of a run, nothing moving before the last step: load the scenario and the config, check
+every backend's SDK (missing: one line naming the extra, exit 2), open and check the detector
+when the agent perceives (a server that does not answer: exit 3; a model that does not load:
+exit 2), build the agent (a kind that needs ground truth, or a perceiving one without a
+detector, is refused, exit 2), print the plan and ask for confirmation (y/N; without a terminal
+and without --yes: refuse, exit 2), open every device (one that does not answer: zero whatever
+was opened, close it, exit 3), wait until the base is enabled and the pose and camera deliver,
+then run the loop on the wall clock.
+
+Exit status: 0 / 1 as in simulation (the scenario's `expect`), 3 after a fault (DriverError,
+SensorFault, an agent or detector error): stop_reason "fault"; 130 after Ctrl-C (SIGINT) and
+143 after SIGTERM: stop_reason "interrupted" with `interrupted_by`. Whatever ends the loop, the
+base is commanded zero and every device is closed (the base's close() sends zero, standby and
+brake). A second Ctrl-C while stopping raises KeyboardInterrupt (the devices are still closed).
+
+Modules: signals (stop requests), pacing (wall-clock waiting), adapters (pose mount, camera
+reader), devices (opening, readiness), detector (the configured detector and its check), task
+(the start frame), camera_mount, agent_setup, loop (`drive`), results (result.json, exit
+codes), command (`run_on_robot`).
+"""
+
+from testbench.runner.on_robot.adapters import LatestFrameReader, MountedPoseSource
+from testbench.runner.on_robot.agent_setup import (
+    PERCEIVING_KINDS,
+    build_on_robot_agent,
+    needs_detector,
+)
+from testbench.runner.on_robot.camera_mount import camera_mount_matrix, camera_pose
+from testbench.runner.on_robot.command import DeviceOpener, confirm, describe_plan, run_on_robot
+from testbench.runner.on_robot.detector import ServicedDetector, open_detector, probe_frame
+from testbench.runner.on_robot.devices import (
+    Devices,
+    check_backends,
+    open_devices,
+    wait_until_ready,
+)
+from testbench.runner.on_robot.loop import (
+    POSE_HOLD_S,
+    DriveTrace,
+    LoopProgress,
+    LoopSettings,
+    drive,
+)
+from testbench.runner.on_robot.pacing import SERVICE_PERIOD_S, Waiter, WallClockWaiter
+from testbench.runner.on_robot.results import (
+    EXIT_BAD_INPUT,
+    EXIT_FAULT,
+    EXIT_SIGINT,
+    EXIT_SIGTERM,
+    METRICS_NOTE,
+    SIGNAL_EXIT,
+    exit_code,
+    on_robot_result,
+    result_json,
+    write_outputs,
+)
+from testbench.runner.on_robot.signals import Interrupted, StopRequest, stop_on_signals
+from testbench.runner.on_robot.task import OdomContext, Task, reference_path_odom
+
+__all__ = [
+    "EXIT_BAD_INPUT",
+    "EXIT_FAULT",
+    "EXIT_SIGINT",
+    "EXIT_SIGTERM",
+    "METRICS_NOTE",
+    "PERCEIVING_KINDS",
+    "POSE_HOLD_S",
+    "SERVICE_PERIOD_S",
+    "SIGNAL_EXIT",
+    "DeviceOpener",
+    "Devices",
+    "DriveTrace",
+    "Interrupted",
+    "LatestFrameReader",
+    "LoopProgress",
+    "LoopSettings",
+    "MountedPoseSource",
+    "OdomContext",
+    "ServicedDetector",
+    "StopRequest",
+    "Task",
+    "Waiter",
+    "WallClockWaiter",
+    "build_on_robot_agent",
+    "camera_mount_matrix",
+    "camera_pose",
+    "check_backends",
+    "confirm",
+    "describe_plan",
+    "drive",
+    "exit_code",
+    "needs_detector",
+    "on_robot_result",
+    "open_detector",
+    "open_devices",
+    "probe_frame",
+    "reference_path_odom",
+    "result_json",
+    "run_on_robot",
+    "stop_on_signals",
+    "wait_until_ready",
+    "write_outputs",
+]
