@@ -193,3 +193,21 @@ def task(
         time_limit_s=time_s,
         distance_limit_m=distance_m,
     )
+
+
+class EmulatedOpener:
+    """Stands in for open_devices in run_on_robot: hands out an emulated robot, brought up;
+    `calls` counts how often the run asked for the devices."""
+
+    def __init__(self, faults: ChassisFaults | None = None) -> None:
+        self.robot = emulated_robot(faults)
+        self.calls = 0
+
+    def __call__(self, config: object, robot: object, clock: object, stop: object) -> Devices:
+        assert clock is self.robot.clock
+        self.calls += 1
+        return self.robot.devices
+
+    def close(self) -> None:
+        self.robot.rig.chassis.tick()  # the chassis takes the final zero / standby
+        self.robot.rig.chassis.close()
