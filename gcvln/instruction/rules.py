@@ -96,6 +96,8 @@ for _words, _rel in sorted(lx.PREPOSITIONS, key=lambda p: -len(p[0])):
     _PREPOSITIONS_BY_FIRST.setdefault(_words[0], []).append((_words, _rel))
 # Vague place nouns that name a place once modified ("the dining area", "the open space").
 _PLACE_HEADS = {"area", "space", "spot", "section", "level", "floor", "corner", "side"}
+# Verb forms that, after a determiner or modifier, are the passage itself ("the opening").
+_ING_PASSAGES = {"opening", "openings", "clearing", "crossing"}
 # "the far end of X", "the other side of X": part nouns that put the place beyond X.
 _FAR_PARTS = {"end", "side"}
 _FAR_WORDS = {"far", "farther", "further", "farthest", "furthest", "other", "opposite"}
@@ -668,7 +670,9 @@ def _noun_phrase(t: list[str], i: int, start_is_noun: bool = False) -> _Phrase:
         if words and (
             w in lx.DESCRIBING_WORDS
             or (
-                w.endswith(("ing", "ed")) and (nxt in lx.PREPOSITION_WORDS or nxt in lx.DETERMINERS)
+                w.endswith(("ing", "ed"))
+                and w not in _ING_PASSAGES
+                and (nxt in lx.PREPOSITION_WORDS or nxt in lx.DETERMINERS)
             )
         ):
             break
@@ -684,8 +688,8 @@ def _noun_phrase(t: list[str], i: int, start_is_noun: bool = False) -> _Phrase:
             if w in lx.AMBIGUOUS_VERBS:
                 # "the steps", "the tv stand", "end of": a noun unless an action clearly follows
                 acts = nxt in lx.DETERMINERS or nxt in lx.PREPOSITION_WORDS or nxt in _ALL_VERBS
-                if nxt == "of":
-                    acts = False
+                if nxt == "of" or (w in _ING_PASSAGES and (det_seen or words)):
+                    acts = False  # "the wide opening into the dining room": still the noun
                 elif not (det_seen or words) and not start_is_noun:
                     break
                 if words and acts:

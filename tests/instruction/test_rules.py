@@ -407,6 +407,10 @@ def test_verb_like_nouns(text: str, expected: list[str]) -> None:
         ("Go through the wide opening.", [("wide opening", Relation.THROUGH)]),
         ("Walk through the opening and stop.", [("opening", Relation.THROUGH)]),
         ("Cross the pedestrian crossing.", [("pedestrian crossing", Relation.THROUGH)]),
+        (
+            "Go through the wide opening into the dining room.",
+            [("wide opening", Relation.THROUGH), ("dining room", Relation.THROUGH)],
+        ),
     ],
 )
 def test_ing_nouns_of_passages_are_objects(text: str, expected: list[tuple[str, Relation]]) -> None:
