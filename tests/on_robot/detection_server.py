@@ -25,6 +25,7 @@ class ServerState:
 
     labels: tuple[str, ...] = ()  # answered with a box when prompted for
     delay_s: float = 0.0
+    fail_after: int | None = None  # answer HTTP 500 once this many requests were answered
     requests: list[dict[str, Any]] = field(default_factory=list)
     image_shapes: list[tuple[int, ...]] = field(default_factory=list)
 
@@ -44,6 +45,11 @@ class _Handler(BaseHTTPRequestHandler):
         state = self.server.state
         body = json.loads(self.rfile.read(int(self.headers["Content-Length"])))
         state.requests.append(body)
+        if state.fail_after is not None and len(state.requests) > state.fail_after:
+            self.send_response(500)
+            self.send_header("Content-Length", "0")
+            self.end_headers()
+            return
         png = np.frombuffer(base64.b64decode(body["image_png_b64"]), np.uint8)
         image = cv2.imdecode(png, cv2.IMREAD_COLOR)
         assert image is not None, "the request's image is not a PNG"

@@ -253,3 +253,43 @@ def test_plan_names_the_detector_and_whether_it_is_used(tmp_path: Path) -> None:
     bare = config.model_copy(update={"detector": None})
     assert "  detector:    none\n" in describe_plan(reference, bare, robot, "hw.yaml")
     assert math.isfinite(len(plan))
+
+
+def test_server_failing_mid_run_is_a_fault_that_ends_with_zero(tmp_path: Path) -> None:
+    opener = EmulatedOpener()
+    robot = opener.robot
+    with detection_server(ServerState(fail_after=6)) as (url, server):
+        hw = _hardware(tmp_path, url)
+        hw.write_text(hw.read_text().replace("retries: 2 ", "retries: 0 "))
+        try:
+            code = run_on_robot(
+                _args(tmp_path, hw), stdin=io.StringIO(""), stdout=io.StringIO(),
+                stderr=io.StringIO(), opener=opener, clock=robot.clock, waiter=robot.waiter,
+            )  # fmt: skip
+        finally:
+            opener.close()
+    assert code == 3 and len(server.requests) == 7  # the probe, 5 frames, the failed one
+    data = json.loads((tmp_path / "out" / "result.json").read_text())
+    assert data["stop_reason"] == "fault" and "PerceptionError: detection server" in data["fault"]
+    assert "HTTP 500" in data["fault"] and data["camera_frames"] == 6
+    assert robot.rig.driver.commanded == Twist() and robot.rig.chassis.commanded_twist == Twist()
+    assert not robot.rig.driver.is_open
+
+
+def test_stop_request_ends_the_wait_for_a_slow_detection() -> None:
+    class Slow:
+        def detect(self, frame: Any, labels: Any) -> list[Any]:
+            time.sleep(0.5)
+            return ["sofa"]
+
+    detector = ServicedDetector(Slow(), period_s=0.005)
+    calls: list[float] = []
+
+    def service() -> bool:
+        calls.append(time.monotonic())
+        return len(calls) < 4  # a stop is requested at the fourth call
+
+    detector.service = service
+    tic = time.monotonic()
+    assert detector.detect(probe_frame(), ["sofa"]) == []
+    assert time.monotonic() - tic < 0.2 and len(calls) == 4 and detector.abandoned == 1

@@ -32,6 +32,7 @@ from testbench.runner.on_robot.adapters import LatestFrameReader, MountedPoseSou
 from testbench.runner.on_robot.agent_setup import (
     PERCEIVING_KINDS,
     build_on_robot_agent,
+    label_matcher,
     needs_detector,
 )
 from testbench.runner.on_robot.camera_mount import camera_mount_matrix, camera_pose
@@ -98,6 +99,7 @@ __all__ = [
     "describe_plan",
     "drive",
     "exit_code",
+    "label_matcher",
     "needs_detector",
     "on_robot_result",
     "open_detector",

@@ -19,6 +19,18 @@ def needs_detector(scenario: Scenario) -> bool:
     return scenario.agent.kind in PERCEIVING_KINDS
 
 
+def label_matcher(scenario: Scenario, config: AgentConfig) -> LabelMatcher:
+    """The agent config's label matcher; BadInputError (exit 2) when it cannot be made (an
+    embedding matcher without its extra, say)."""
+    from gcvln.errors import GcvlnError
+    from gcvln.perception import make_label_matcher
+
+    try:
+        return make_label_matcher(config)
+    except GcvlnError as exc:
+        raise BadInputError(f"{scenario.name}: on the robot: {exc}") from exc
+
+
 def build_on_robot_agent(
     scenario: Scenario,
     robot: RobotModel,
@@ -66,11 +78,10 @@ def _perceiving_agent(
     from gcvln.agent import Budget, GcvlnAgent
     from gcvln.baselines import LandmarkAgent
     from gcvln.errors import GcvlnError
-    from gcvln.perception import make_label_matcher
 
     if "ablation" not in scenario.agent.params:
         config = replace(config, ablation=scenario.agent.ablation)
-    matcher = matcher or make_label_matcher(config)
+    matcher = matcher or label_matcher(scenario, config)
     budget = Budget.from_limits(
         scenario.limits.time_s, scenario.limits.distance_m, config.budget_fraction
     )
@@ -90,4 +101,4 @@ def _perceiving_agent(
         raise BadInputError(f"{scenario.name}: on the robot: {exc}") from exc
 
 
-__all__ = ["PERCEIVING_KINDS", "build_on_robot_agent", "needs_detector"]
+__all__ = ["PERCEIVING_KINDS", "build_on_robot_agent", "label_matcher", "needs_detector"]

@@ -15,7 +15,11 @@ from testbench.errors import BadInputError
 from testbench.robot_model import RobotModel
 from testbench.runner.episode import Progress
 from testbench.runner.hardware_config import HardwareConfig
-from testbench.runner.on_robot.agent_setup import build_on_robot_agent, needs_detector
+from testbench.runner.on_robot.agent_setup import (
+    build_on_robot_agent,
+    label_matcher,
+    needs_detector,
+)
 from testbench.runner.on_robot.camera_mount import camera_mount_matrix
 from testbench.runner.on_robot.detector import ServicedDetector, open_detector
 from testbench.runner.on_robot.devices import Devices, check_backends, open_devices
@@ -135,9 +139,7 @@ def run_on_robot(
     detector: ServicedDetector | None = None
     matcher = None
     if needs_detector(scenario) and config.detector is not None:
-        from gcvln.perception import make_label_matcher
-
-        matcher = make_label_matcher(agent_config)
+        matcher = label_matcher(scenario, agent_config)
         detector = open_detector(
             config.detector, config.config_dir, matcher.matches, str(args.hardware)
         )
@@ -161,7 +163,7 @@ def run_on_robot(
             stderr.write(f"testbench run: {exc.signal_name} while starting: nothing was driven\n")
             return SIGNAL_EXIT.get(exc.signal_name, EXIT_SIGINT)
         if detector is not None:
-            detector.service = devices.base.tick
+            detector.service = _servicing(devices, stop)
         try:
             stderr.write("devices up: driving\n")
             trace = drive(
@@ -186,6 +188,16 @@ def run_on_robot(
     write_outputs(out, result, trace, str(args.hardware))
     _print_summary(result, trace, stdout)
     return exit_code(scenario, result, trace)
+
+
+def _servicing(devices: Devices, stop: StopRequest) -> Callable[[], bool]:
+    """What a detection in progress calls meanwhile: tick the base; False once asked to stop."""
+
+    def service() -> bool:
+        devices.base.tick()
+        return not stop.requested
+
+    return service
 
 
 def _progress_writer(name: str, stream: TextIO) -> Callable[[Progress], None]:

@@ -40,12 +40,15 @@ class ServicedDetector:
     """Detector port around another: with `service` set, detect() runs the inner detector in a
     worker thread and calls service() every period_s on the calling thread until it is done.
 
-    service() may raise (a base fault): that ends the detection call with the fault."""
+    service() may raise (a base fault): that ends the detection call with the fault; when it
+    returns False (a stop was requested) the call stops waiting and returns no detections (the
+    worker ends on its own, within the inner detector's timeout)."""
 
     def __init__(self, detector: Detector, period_s: float = SERVICE_PERIOD_S) -> None:
         self.detector = detector
         self.period_s = period_s
-        self.service: Callable[[], Any] | None = None
+        self.service: Callable[[], bool | None] | None = None
+        self.abandoned = 0  # detections given up on a stop request
         self.calls = 0
         self.serviced = 0  # service() calls made while a detection ran
 
@@ -73,8 +76,11 @@ class ServicedDetector:
 
         threading.Thread(target=work, name="detector", daemon=True).start()
         while not done.wait(self.period_s):
-            service()
             self.serviced += 1
+            if service() is False:
+                self.abandoned += 1
+                log.warning("stop requested: not waiting for the detection in progress")
+                return []
         if "error" in outcome:
             raise outcome["error"]
         detections: list[Detection] = outcome["detections"]
