@@ -293,3 +293,38 @@ def test_stop_request_ends_the_wait_for_a_slow_detection() -> None:
     tic = time.monotonic()
     assert detector.detect(probe_frame(), ["sofa"]) == []
     assert time.monotonic() - tic < 0.2 and len(calls) == 4 and detector.abandoned == 1
+
+
+@pytest.mark.slow
+def test_cli_gcvln_on_the_fake_robot_with_a_slow_server_scans_and_ends_at_rest(
+    tmp_path: Path,
+) -> None:
+    """The real code path on the wall clock (CAN driver on a virtual bus, the stand-in Orbbec and
+    T265 SDKs, the camera reader thread) with detections slower than the control period: the
+    loop slows to the detector, the robot still scans, ends without a fault and at zero."""
+    channel = f"perceiving-slow-{time.monotonic_ns()}"
+    with detection_server(ServerState(labels=("sofa",), delay_s=0.15)) as (url, server):
+        hw = _hardware(tmp_path, url)
+        hw.write_text(
+            hw.read_text()
+            .replace("interface: socketcan", "interface: virtual")
+            .replace("channel: can0", f"channel: {channel}")
+            .replace("width: 640", "width: 64")
+            .replace("height: 400", "height: 40")
+        )
+        scenario = tmp_path / "s.yaml"
+        scenario.write_text(SCENARIO.replace("time_s: 6", "time_s: 4"))
+        proc = subprocess.run(
+            [sys.executable, "-m", "tests.on_robot.fake_robot", channel, "run", str(scenario),
+             "--hardware", str(hw), "--yes", "--out", str(tmp_path / "out")],
+            capture_output=True, text=True, cwd=REPO_ROOT, timeout=90, stdin=subprocess.DEVNULL,
+        )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads((tmp_path / "out" / "result.json").read_text())
+    assert data["fault"] is None and data["stop_reason"] in ("time_limit", "search_bound")
+    # One detection per control step at most, each >= 150 ms: the loop slows, no fault.
+    assert len(server.requests) - 1 <= data["control_steps"] + 1 and data["control_steps"] >= 10
+    assert data["planning_ms_median"] >= 150.0
+    poses = json.loads((tmp_path / "out" / "trace.json").read_text())["poses"]
+    assert float(np.ptp(np.unwrap([p["yaw"] for p in poses]))) > 0.5
+    assert "fake robot: chassis commanded 0.000 0.000 0.000" in proc.stdout
