@@ -7,6 +7,7 @@ seed: 28
 world:
   rooms:
     - {name: music_room, min: [0, 0], max: [7, 5]}
+    - {name: hallway, min: [-2.5, 0], max: [0, 5]}   # behind the door: the door leads somewhere
   doors:
     - {at: [0, 2.5], width: 1.0}
   objects:

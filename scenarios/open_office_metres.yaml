@@ -7,6 +7,7 @@ seed: 27
 world:
   rooms:
     - {name: open_office, min: [0, 0], max: [9, 7]}
+    - {name: hallway, min: [-2.5, 0], max: [0, 7]}   # behind the door: the door leads somewhere
   doors:
     - {at: [0, 1.5], width: 1.0}
   objects:

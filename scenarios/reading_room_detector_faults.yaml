@@ -9,6 +9,7 @@ seed: 37
 world:
   rooms:
     - {name: reading_room, min: [0, 0], max: [8, 6]}
+    - {name: hallway, min: [-2.5, 0], max: [0, 6]}   # behind the door: the door leads somewhere
   doors:
     - {at: [0, 1.5], width: 1.0}
   objects:
