@@ -94,8 +94,10 @@ class AgentConfig:
     # and a tie-break toward the shorter drive from the parent, objective units per m (0 = paper).
     tie_break_per_m: float = 0.01
     # Distance baseline d of a "near" object's type 5 (built into K by build_graph_constraint,
-    # so the agent and `testbench plan` agree). Paper: the generic d, 1.5 m.
-    near_distance_m: float = 1.5
+    # so the agent and `testbench plan` agree). Project choice: "stop next to X" is 1 m from
+    # X's visible centre, where a one-camera map puts it; the paper's generic d is 1.5 m (set
+    # 1.5 for the paper's value; the library's SR with each: docs in the commit that set it).
+    near_distance_m: float = 1.0
     # "Into the kitchen" (a room node with relation through): type 5 around the room's centre
     # (project choice: arrive in the room) instead of method.md's type 3 beyond it (False).
     room_through_as_near: bool = True
