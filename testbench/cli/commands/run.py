@@ -47,14 +47,16 @@ def run(args: argparse.Namespace) -> int:
         from testbench.runner.on_robot import run_on_robot
 
         return run_on_robot(args)
+    from testbench.scenario import load_scenario
+
+    path = Path(args.scenario)
+    scenario = load_scenario(path, args.overrides)  # bad input fails before the heavy imports
+
     from testbench.cli.progress import ProgressLine, print_result_table
     from testbench.runner.api import run_scenario
     from testbench.runner.episode import RunOptions
     from testbench.runner.expectations import exit_status
-    from testbench.scenario import load_scenario
 
-    path = Path(args.scenario)
-    scenario = load_scenario(path, args.overrides)
     options = RunOptions(
         seed=args.seed, gui=args.gui, realtime=args.realtime, base=args.base or "sim"
     )
