@@ -16,10 +16,21 @@ from pydantic import Field, Strict, ValidationError, field_validator
 from pydantic_core import PydanticCustomError
 
 from testbench.errors import BadInputError
+from testbench.scenario.issues import (
+    dedupe,
+    document_path,
+    dotted,
+    format_issue,
+    in_line_order,
+    key_issue,
+    literal_options,
+    read_reason,
+    value_issue,
+)
 
 # The scenario format's strict base: frozen, unknown keys reported with a did-you-mean.
 from testbench.scenario.models import _Strict, did_you_mean
-from testbench.scenario.source import Issue, Path_, Source, YamlSyntaxError, parse_yaml
+from testbench.scenario.source import Issue, Source, YamlSyntaxError, parse_yaml
 
 HARDWARE_FORMAT = "testbench-hardware/v1"
 
@@ -187,7 +198,7 @@ def load_hardware_config(path: str | Path) -> HardwareConfig:
     try:
         text = p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
-        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+        reason = read_reason(exc)
         raise BadInputError(f"{p}: cannot read the hardware config: {reason}") from exc
     return parse_hardware_config(text, str(p))
 
@@ -207,39 +218,25 @@ def parse_hardware_config(text: str, source_name: str = "<string>") -> HardwareC
     try:
         config = HardwareConfig.model_validate(source.data)
     except ValidationError as exc:
-        issues = _dedupe([_issue(err, source) for err in exc.errors()])
+        issues = dedupe(_issue(err, source) for err in exc.errors())
         raise _error(source_name, issues) from None
     object.__setattr__(config, "_source_name", source_name)
     return config
 
 
 def _error(source_name: str, issues: Sequence[Issue]) -> BadInputError:
-    ordered = sorted(issues, key=lambda i: (i.line or 0, repr(i.path)))
-    lines = [
-        f"{source_name}:{i.line}: {i.message}" if i.line else f"{source_name}: {i.message}"
-        for i in ordered
-    ]
-    return BadInputError("\n".join(lines))
-
-
-def _dotted(path: Path_) -> str:
-    return ".".join(str(p) for p in path)
+    return BadInputError("\n".join(format_issue(source_name, i) for i in in_line_order(issues)))
 
 
 def _issue(err: Any, source: Source) -> Issue:
-    loc = _document_path(tuple(err["loc"]), source.data)
+    loc = document_path(tuple(err["loc"]), source.data, tag_key="backend")
     kind = err["type"]
     ctx = err.get("ctx") or {}
-    where = _dotted(loc)
+    where = dotted(loc)
     value = err.get("input")
-    if kind == "unknown_key":
-        path = (*loc, ctx["key"])
-        inside = f" in {where}" if where else ""
-        return Issue(path, source.line_of(path), f"unknown key '{ctx['key']}'{inside}{ctx['hint']}")
-    if kind == "missing":
-        parent = loc[:-1]
-        inside = f" in {_dotted(parent)}" if parent else ""
-        return Issue(parent, source.line_of(parent), f"missing key '{loc[-1]}'{inside}")
+    issue = key_issue(kind, loc, ctx, source)
+    if issue is not None:
+        return issue
     if kind in ("union_tag_invalid", "union_tag_not_found"):
         role = str(loc[-1]) if loc else ""
         known = BACKEND_KINDS.get(role, ())
@@ -249,15 +246,12 @@ def _issue(err: Any, source: Source) -> Issue:
             return Issue(loc, source.line_of(loc), msg)
         tag = str(ctx.get("tag"))
         msg = (
-            f"{_dotted(path)}: unknown {role} backend '{tag}'{did_you_mean(tag, known)};"
+            f"{dotted(path)}: unknown {role} backend '{tag}'{did_you_mean(tag, known)};"
             f" known: {', '.join(known)}"
         )
         return Issue(path, source.line_of(path), msg)
     if kind == "literal_error":
-        options = [
-            o.strip(" '") for o in str(ctx.get("expected", "")).replace(" or ", ",").split(",")
-        ]
-        options = [o for o in options if o]
+        options = literal_options(ctx)
         hint = did_you_mean(str(value), options) if isinstance(value, str) else ""
         if loc and loc[-1] == "backend" and len(loc) >= 2:
             role = str(loc[-2])
@@ -265,70 +259,7 @@ def _issue(err: Any, source: Source) -> Issue:
         else:
             msg = f"{where}: {value!r} is not one of {', '.join(options)}{hint}"
         return Issue(loc, source.line_of(loc), msg)
-    expected = _EXPECTED.get(kind)
-    if expected:
-        return Issue(loc, source.line_of(loc), f"{where}: expected {expected}, got {_show(value)}")
-    msg = str(err["msg"]).replace("Input should be", "must be")
-    if isinstance(value, int | float | str) and not isinstance(value, bool):
-        msg = f"{msg}, got {_show(value)}"
-    return Issue(loc, source.line_of(loc), f"{where}: {msg}" if where else msg)
-
-
-_EXPECTED = {
-    "float_type": "a number",
-    "float_parsing": "a number",
-    "int_type": "a whole number",
-    "int_parsing": "a whole number",
-    "int_from_float": "a whole number",
-    "bool_type": "true or false",
-    "bool_parsing": "true or false",
-    "string_type": "text",
-    "list_type": "a list",
-    "dict_type": "a mapping of keys",
-    "model_type": "a mapping of keys",
-    "model_attributes_type": "a mapping of keys",
-    "finite_number": "a finite number",
-}
-
-
-def _document_path(loc: tuple[Any, ...], data: Any) -> Path_:
-    """Pydantic's loc without the union tags (they are not keys of the document)."""
-    out: list[str | int] = []
-    node = data
-    for part in loc:
-        if isinstance(node, dict):
-            if part in node:
-                out.append(part)
-                node = node[part]
-            elif node.get("backend") == part:
-                continue
-            else:
-                out.append(part)
-                node = None
-        else:
-            out.append(part)
-            node = None
-    return tuple(out)
-
-
-def _dedupe(issues: list[Issue]) -> list[Issue]:
-    seen: set[tuple[Path_, str]] = set()
-    out = []
-    for issue in issues:
-        if (issue.path, issue.message) not in seen:
-            seen.add((issue.path, issue.message))
-            out.append(issue)
-    return out
-
-
-def _show(value: Any) -> str:
-    if isinstance(value, dict):
-        return "a mapping"
-    if isinstance(value, list):
-        return "a list"
-    if value is None:
-        return "nothing"
-    return repr(value)
+    return value_issue(err, loc, source)
 
 
 __all__ = [

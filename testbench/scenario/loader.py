@@ -18,6 +18,17 @@ from pydantic import ValidationError
 from gcvln.config import AgentConfig
 from gcvln.errors import ConfigError
 from testbench.errors import BadInputError, ScenarioError
+from testbench.scenario.issues import (
+    dedupe,
+    document_path,
+    dotted,
+    format_issue,
+    in_line_order,
+    key_issue,
+    literal_options,
+    read_reason,
+    value_issue,
+)
 from testbench.scenario.models import FAULT_TYPES, FORMAT, Scenario, did_you_mean
 from testbench.scenario.overrides import Override, OverrideError, apply_overrides, parse_override
 from testbench.scenario.source import Issue, Path_, Source, YamlSyntaxError, parse_yaml
@@ -30,7 +41,7 @@ class ScenarioLoadError(ScenarioError):
 
     def __init__(self, source_name: str, issues: Sequence[Issue], overrides: Sequence[Override]):
         self.source_name = source_name
-        self.issues = tuple(sorted(issues, key=lambda i: (i.line or 0, i.path.__repr__())))
+        self.issues = in_line_order(issues)
         self.lines = tuple(_format(source_name, i, overrides) for i in self.issues)
         super().__init__("\n".join(self.lines))
 
@@ -41,8 +52,8 @@ def load_scenario(path: str | Path, overrides: Sequence[str] = ()) -> Scenario:
     try:
         text = p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
-        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
-        raise ScenarioLoadError(str(p), [Issue((), None, f"cannot read: {reason}")], []) from exc
+        issue = Issue((), None, f"cannot read: {read_reason(exc)}")
+        raise ScenarioLoadError(str(p), [issue], []) from exc
     scenario = parse_scenario(text, str(p), overrides)
     scenario._source_path = p
     return scenario
@@ -84,7 +95,7 @@ def parse_scenario(
         scenario = Scenario.model_validate(data)
     except ValidationError as exc:
         issues = [_issue(err, source, data) for err in exc.errors()]
-        raise ScenarioLoadError(source_name, _dedupe(issues), parsed) from None
+        raise ScenarioLoadError(source_name, dedupe(issues), parsed) from None
     issues = check_scenario(scenario, source)
     if issues:
         raise ScenarioLoadError(source_name, issues, parsed)
@@ -178,102 +189,29 @@ def check_scenario(scenario: Scenario, source: Source) -> list[Issue]:
 
 
 def _issue(err: Any, source: Source, data: Any) -> Issue:
-    loc = _data_path(tuple(err["loc"]), data)
+    loc = document_path(tuple(err["loc"]), data, tag_key="type")
     kind = err["type"]
     ctx = err.get("ctx") or {}
-    where = _dotted(loc)
+    where = dotted(loc)
     value = err.get("input")
-    if kind == "unknown_key":
-        key_path = (*loc, ctx["key"])
-        inside = f" in {where}" if where else ""
-        return Issue(
-            key_path, source.line_of(key_path), f"unknown key '{ctx['key']}'{inside}{ctx['hint']}"
-        )
-    if kind == "missing":
-        parent = loc[:-1]
-        inside = f" in {_dotted(parent)}" if parent else ""
-        return Issue(parent, source.line_of(parent), f"missing key '{loc[-1]}'{inside}")
+    issue = key_issue(kind, loc, ctx, source)
+    if issue is not None:
+        return issue
     if kind == "union_tag_invalid":
         tag = str(ctx.get("tag"))
         path = (*loc, "type")
-        msg = f"{_dotted(path)}: unknown fault type '{tag}'{did_you_mean(tag, FAULT_TYPES)}"
+        msg = f"{dotted(path)}: unknown fault type '{tag}'{did_you_mean(tag, FAULT_TYPES)}"
         return Issue(path, source.line_of(path), msg + "; known: " + ", ".join(FAULT_TYPES))
     if kind == "union_tag_not_found":
         return Issue(loc, source.line_of(loc), f"{where}: missing key 'type' (the fault's type)")
     if kind in ("literal_error", "enum"):
-        options = [
-            o.strip(" '") for o in str(ctx.get("expected", "")).replace(" or ", ",").split(",")
-        ]
-        options = [o for o in options if o]
+        options = literal_options(ctx)
         hint = did_you_mean(str(value), options) if isinstance(value, str) else ""
         msg = f"{where}: {value!r} is not one of {', '.join(options)}{hint}"
         return Issue(loc, source.line_of(loc), msg)
     if kind in ("unknown_class", "unknown_label", "empty_instruction", "room_order", "wall_length"):
         return Issue(loc, source.line_of(loc), f"{where}: {err['msg']}" if where else err["msg"])
-    expected = _EXPECTED.get(kind)
-    if expected:
-        return Issue(loc, source.line_of(loc), f"{where}: expected {expected}, got {_show(value)}")
-    msg = str(err["msg"]).replace("Input should be", "must be")
-    if (
-        isinstance(value, int | float | str)
-        and not isinstance(value, bool)
-        and kind != "string_pattern_mismatch"
-    ):
-        msg = f"{msg}, got {_show(value)}"
-    elif kind == "string_pattern_mismatch":
-        msg = f"{_show(value)} does not match {ctx.get('pattern')}"
-    return Issue(loc, source.line_of(loc), f"{where}: {msg}" if where else msg)
-
-
-_EXPECTED = {
-    "float_type": "a number",
-    "float_parsing": "a number",
-    "int_type": "a whole number",
-    "int_parsing": "a whole number",
-    "int_from_float": "a whole number",
-    "bool_type": "true or false",
-    "bool_parsing": "true or false",
-    "string_type": "text",
-    "list_type": "a list",
-    "tuple_type": "a list",
-    "dict_type": "a mapping of keys",
-    "model_type": "a mapping of keys",
-    "model_attributes_type": "a mapping of keys",
-    "finite_number": "a finite number",
-}
-
-
-def _data_path(loc: tuple[Any, ...], data: Any) -> Path_:
-    """Pydantic's loc with union tags (not keys of the document) removed."""
-    out: list[str | int] = []
-    node = data
-    for part in loc:
-        if isinstance(node, dict):
-            if part in node:
-                out.append(part)
-                node = node[part]
-            elif node.get("type") == part:
-                continue
-            else:
-                out.append(part)
-                node = None
-        elif isinstance(node, list) and isinstance(part, int) and part < len(node):
-            out.append(part)
-            node = node[part]
-        else:
-            out.append(part)
-            node = None
-    return tuple(out)
-
-
-def _dedupe(issues: list[Issue]) -> list[Issue]:
-    seen: set[tuple[Path_, str]] = set()
-    out = []
-    for i in issues:
-        if (i.path, i.message) not in seen:
-            seen.add((i.path, i.message))
-            out.append(i)
-    return out
+    return value_issue(err, loc, source)
 
 
 def _format(source_name: str, issue: Issue, overrides: Sequence[Override]) -> str:
@@ -281,23 +219,7 @@ def _format(source_name: str, issue: Issue, overrides: Sequence[Override]) -> st
         n = min(len(ov.path), len(issue.path))
         if issue.path and issue.path[:n] == ov.path[:n]:
             return f"{source_name}: --set {ov.text}: {issue.message}"
-    if issue.line is None:
-        return f"{source_name}: {issue.message}"
-    return f"{source_name}:{issue.line}: {issue.message}"
-
-
-def _dotted(path: Path_) -> str:
-    return ".".join(str(p) for p in path)
-
-
-def _show(value: Any) -> str:
-    if isinstance(value, dict):
-        return "a mapping"
-    if isinstance(value, list):
-        return "a list"
-    if value is None:
-        return "nothing"
-    return repr(value)
+    return format_issue(source_name, issue)
 
 
 def _fmt(p: Sequence[float]) -> str:

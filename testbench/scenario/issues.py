@@ -1,0 +1,155 @@
+"""Pydantic validation errors -> Issues (key path, line, message) and `FILE:LINE: message` lines.
+
+The pieces the scenario loader and the hardware-config loader share; each loader keeps the
+cases that only its format has (fault types, backends, --set overrides).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+from testbench.scenario.source import Issue, Path_, Source
+
+# Pydantic error type -> what the value should have been, in words.
+EXPECTED: Mapping[str, str] = {
+    "float_type": "a number",
+    "float_parsing": "a number",
+    "int_type": "a whole number",
+    "int_parsing": "a whole number",
+    "int_from_float": "a whole number",
+    "bool_type": "true or false",
+    "bool_parsing": "true or false",
+    "string_type": "text",
+    "list_type": "a list",
+    "tuple_type": "a list",
+    "dict_type": "a mapping of keys",
+    "model_type": "a mapping of keys",
+    "model_attributes_type": "a mapping of keys",
+    "finite_number": "a finite number",
+}
+
+
+def read_reason(exc: OSError | UnicodeDecodeError) -> str:
+    """Why a file could not be read, in the OS's words where it has them."""
+    return exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+
+
+def document_path(loc: tuple[Any, ...], data: Any, tag_key: str) -> Path_:
+    """Pydantic's loc without the union tags (the values of `tag_key`: not keys of `data`)."""
+    out: list[str | int] = []
+    node = data
+    for part in loc:
+        if isinstance(node, dict):
+            if part in node:
+                out.append(part)
+                node = node[part]
+            elif node.get(tag_key) == part:
+                continue
+            else:
+                out.append(part)
+                node = None
+        elif isinstance(node, list) and isinstance(part, int) and part < len(node):
+            out.append(part)
+            node = node[part]
+        else:
+            out.append(part)
+            node = None
+    return tuple(out)
+
+
+def key_issue(kind: str, loc: Path_, ctx: Mapping[str, Any], source: Source) -> Issue | None:
+    """The issue for an unknown key (with its did-you-mean hint) or a missing one; else None."""
+    if kind == "unknown_key":
+        path = (*loc, ctx["key"])
+        where = dotted(loc)
+        inside = f" in {where}" if where else ""
+        return Issue(path, source.line_of(path), f"unknown key '{ctx['key']}'{inside}{ctx['hint']}")
+    if kind == "missing":
+        parent = loc[:-1]
+        inside = f" in {dotted(parent)}" if parent else ""
+        return Issue(parent, source.line_of(parent), f"missing key '{loc[-1]}'{inside}")
+    return None
+
+
+def literal_options(ctx: Mapping[str, Any]) -> list[str]:
+    """The allowed values of a literal or enum error, from pydantic's `'a', 'b' or 'c'`."""
+    options = [o.strip(" '") for o in str(ctx.get("expected", "")).replace(" or ", ",").split(",")]
+    return [o for o in options if o]
+
+
+def value_issue(
+    err: Mapping[str, Any], loc: Path_, source: Source, expected: Mapping[str, str] = EXPECTED
+) -> Issue:
+    """The issue for a value of the wrong type or outside its bounds (the general case)."""
+    kind = err["type"]
+    ctx = err.get("ctx") or {}
+    where = dotted(loc)
+    value = err.get("input")
+    what = expected.get(kind)
+    if what:
+        return Issue(loc, source.line_of(loc), f"{where}: expected {what}, got {show(value)}")
+    msg = str(err["msg"]).replace("Input should be", "must be")
+    if (
+        isinstance(value, int | float | str)
+        and not isinstance(value, bool)
+        and kind != "string_pattern_mismatch"
+    ):
+        msg = f"{msg}, got {show(value)}"
+    elif kind == "string_pattern_mismatch":
+        msg = f"{show(value)} does not match {ctx.get('pattern')}"
+    return Issue(loc, source.line_of(loc), f"{where}: {msg}" if where else msg)
+
+
+def dedupe(issues: Iterable[Issue]) -> list[Issue]:
+    """`issues` in order, each (path, message) once (union members repeat the same problem)."""
+    seen: set[tuple[Path_, str]] = set()
+    out = []
+    for issue in issues:
+        if (issue.path, issue.message) not in seen:
+            seen.add((issue.path, issue.message))
+            out.append(issue)
+    return out
+
+
+def in_line_order(issues: Iterable[Issue]) -> tuple[Issue, ...]:
+    """`issues` sorted by line (those without one first), then by key path."""
+    return tuple(sorted(issues, key=lambda i: (i.line or 0, repr(i.path))))
+
+
+def format_issue(source_name: str, issue: Issue) -> str:
+    """`FILE:LINE: message`, or `FILE: message` for an issue with no line."""
+    if issue.line is None:
+        return f"{source_name}: {issue.message}"
+    return f"{source_name}:{issue.line}: {issue.message}"
+
+
+def dotted(path: Path_) -> str:
+    """A key path as the user writes it: world.doors.0.at."""
+    return ".".join(str(p) for p in path)
+
+
+def show(value: Any) -> str:
+    """A value as an error message quotes it (containers by kind, not by content)."""
+    if isinstance(value, dict):
+        return "a mapping"
+    if isinstance(value, list):
+        return "a list"
+    if value is None:
+        return "nothing"
+    return repr(value)
+
+
+__all__ = [
+    "EXPECTED",
+    "dedupe",
+    "document_path",
+    "dotted",
+    "format_issue",
+    "in_line_order",
+    "key_issue",
+    "literal_options",
+    "read_reason",
+    "show",
+    "value_issue",
+]
