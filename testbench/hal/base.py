@@ -20,12 +20,12 @@ import abc
 import logging
 import math
 from dataclasses import dataclass
-from types import TracebackType
 
 from gcvln.ports import Clock
 from gcvln.types import BaseState, RobotSpec, Twist
 from testbench.errors import DriverError
 from testbench.hal.constants import DEFAULT_TIMING
+from testbench.lifetime import OpensOnEnter
 
 log = logging.getLogger(__name__)
 
@@ -39,7 +39,7 @@ class SafetyConfig:
     discovery_timeout_s: float = DEFAULT_TIMING.discovery_timeout_s
 
 
-class BaseDriver(abc.ABC):
+class BaseDriver(OpensOnEnter):
     """A mobile base. Use as a context manager: open on enter, zero velocity and close on exit."""
 
     kind: str = "abstract"
@@ -199,10 +199,10 @@ class BaseDriver(abc.ABC):
 
     # --- backend hooks -----------------------------------------------------------------------
 
-    def _service(self) -> None:  # noqa: B027 (optional hook)
+    def _service(self) -> None:
         """Bus I/O and device state machine; called first by tick()."""
 
-    def _brake(self) -> None:  # noqa: B027 (optional hook)
+    def _brake(self) -> None:
         """Engage the brake, if the device has one (zero velocity was already commanded)."""
 
     def _last_heartbeat_s(self) -> float | None:
@@ -227,15 +227,3 @@ class BaseDriver(abc.ABC):
 
     @abc.abstractmethod
     def _write(self, twist: Twist) -> None: ...
-
-    def __enter__(self) -> BaseDriver:
-        self.open()
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()

@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import abc
-from types import TracebackType
 
 from gcvln.types import PoseStamped, RgbdFrame
+from testbench.lifetime import OpensOnEnter
 
 
-class _Device(abc.ABC):
+class _Device(OpensOnEnter):
     kind: str = "abstract"
 
     def __init__(self) -> None:
@@ -32,18 +32,6 @@ class _Device(abc.ABC):
 
     @abc.abstractmethod
     def _close(self) -> None: ...
-
-    def __enter__(self) -> _Device:
-        self.open()
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()
 
 
 class RgbdCamera(_Device):

@@ -25,7 +25,6 @@ import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from types import TracebackType
 from typing import Any, Protocol
 
 import cv2
@@ -39,6 +38,7 @@ from foxglove.mcap import MCAPCompression, MCAPWriteOptions
 from gcvln.geometry.grid import GridFrame
 from gcvln.types import CameraIntrinsics, Pose2D, RgbdFrame
 from testbench.errors import BadInputError
+from testbench.lifetime import ClosesOnExit
 
 log = logging.getLogger(__name__)
 
@@ -376,7 +376,7 @@ def _transform(t_s: float, parent: str, child: str, matrix: npt.ArrayLike) -> fm
 # ---------------------------------------------------------------------------------------------
 
 
-class EpisodeRecorder:
+class EpisodeRecorder(ClosesOnExit):
     """Writes one episode to an MCAP file; use as a context manager or call close().
 
     path: the run.mcap to create (an existing file is replaced). scenario_source: the scenario
@@ -473,19 +473,6 @@ class EpisodeRecorder:
             media_type="application/yaml",
             data=scenario_source.encode("utf-8"),
         )
-
-    # -- context manager ---------------------------------------------------------------------
-
-    def __enter__(self) -> EpisodeRecorder:
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()
 
     # -- sensors -----------------------------------------------------------------------------
 

@@ -15,13 +15,13 @@ import os
 import sys
 from collections.abc import Iterable
 from dataclasses import dataclass, field
-from types import TracebackType
 from typing import Any
 
 import pybullet as p
 
 from gcvln.types import Pose2D, Pose3D, PoseStamped, RgbdFrame, Twist
 from testbench.errors import BadInputError
+from testbench.lifetime import ClosesOnExit
 from testbench.robot_model import RobotModel
 from testbench.sim.camera import CameraSettings, SimCamera
 from testbench.sim.faults import FaultSchedule
@@ -73,7 +73,7 @@ def steps_per_period(rate_hz: float, physics_rate_hz: int, what: str) -> int:
     return round(steps)
 
 
-class Simulation:
+class Simulation(ClosesOnExit):
     """One simulated episode's world.
 
     Loop: `send(twist)` whenever the controller decides, `step()` 240 times a simulated second.
@@ -253,14 +253,3 @@ class Simulation:
         if not self._closed:
             self._closed = True
             p.disconnect(physicsClientId=self._cid)
-
-    def __enter__(self) -> Simulation:
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()
