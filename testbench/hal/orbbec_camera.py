@@ -19,6 +19,7 @@ from gcvln.ports import Clock
 from gcvln.types import CameraIntrinsics, Pose3D, RgbdFrame
 from testbench.errors import DriverError, SensorFault
 from testbench.hal.devices import RgbdCamera
+from testbench.hal.sdk_pipeline import SdkPipelineDevice
 
 log = logging.getLogger(__name__)
 
@@ -56,10 +57,11 @@ def color_to_rgb(
     return np.ascontiguousarray(image)
 
 
-class OrbbecCamera(RgbdCamera):
+class OrbbecCamera(SdkPipelineDevice, RgbdCamera):
     """Gemini 336L colour + depth at width x height and fps (SDK stream profiles)."""
 
     kind = "orbbec"
+    device_name = "Orbbec camera"
 
     def __init__(
         self,
@@ -99,19 +101,10 @@ class OrbbecCamera(RgbdCamera):
             if self.align:
                 self._align = ob.AlignFilter(align_to_stream=ob.OBStreamType.COLOR_STREAM)
         except Exception as exc:  # the SDK raises its own OBError
-            raise DriverError(f"cannot start the Orbbec camera: {exc}") from exc
-
-    def _close(self) -> None:
-        if self._pipeline is not None:
-            try:
-                self._pipeline.stop()
-            finally:
-                self._pipeline = None
+            raise DriverError(f"cannot start the {self.device_name}: {exc}") from exc
 
     def read(self) -> RgbdFrame | None:
-        if self._pipeline is None:
-            raise DriverError("the Orbbec camera is not open")
-        frames = self._pipeline.wait_for_frames(self.timeout_ms)
+        frames = self._running_pipeline().wait_for_frames(self.timeout_ms)
         if frames is None:
             return None
         if self._align is not None:

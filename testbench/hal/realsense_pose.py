@@ -16,6 +16,7 @@ from gcvln.ports import Clock
 from gcvln.types import Pose2D, PoseStamped, Twist
 from testbench.errors import DriverError, MissingDependencyError
 from testbench.hal.devices import PoseSensor
+from testbench.hal.sdk_pipeline import SdkPipelineDevice
 
 # Rows: body x, y, z expressed in T265 axes.
 T265_TO_BODY = np.array([[0.0, 0.0, -1.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
@@ -60,10 +61,11 @@ def _version_tuple(text: str) -> tuple[int, ...]:
     return tuple(parts)
 
 
-class T265PoseSensor(PoseSensor):
+class T265PoseSensor(SdkPipelineDevice, PoseSensor):
     """Polls the T265 pose stream without blocking; None when no new pose arrived."""
 
     kind = "realsense"
+    device_name = "T265"
 
     def __init__(self, clock: Clock, serial_number: str | None = None) -> None:
         super().__init__()
@@ -90,19 +92,10 @@ class T265PoseSensor(PoseSensor):
             self._pipeline = rs.pipeline()
             self._pipeline.start(config)
         except RuntimeError as exc:
-            raise DriverError(f"cannot start the T265: {exc}") from exc
-
-    def _close(self) -> None:
-        if self._pipeline is not None:
-            try:
-                self._pipeline.stop()
-            finally:
-                self._pipeline = None
+            raise DriverError(f"cannot start the {self.device_name}: {exc}") from exc
 
     def read(self) -> PoseStamped | None:
-        if self._pipeline is None:
-            raise DriverError("the T265 is not open")
-        frames = self._pipeline.poll_for_frames()
+        frames = self._running_pipeline().poll_for_frames()
         if not frames:
             return None
         pose_frame = frames.get_pose_frame()
