@@ -26,6 +26,7 @@ from testbench.runner.context import EpisodeContext, build_context
 from testbench.runner.expectations import unmet_expectations
 from testbench.runner.metrics import episode_metrics
 from testbench.runner.result import Result
+from testbench.runner.sensor_silence import silent_sensor
 from testbench.scenario import Scenario
 from testbench.sim.simulation import SensorSettings, Simulation
 
@@ -66,19 +67,6 @@ class EpisodeTrace:
     stop_reason: str = "stopped"
     fault: str | None = None
     agent_stopped: bool = False
-
-
-class _SilenceWatch:
-    """How long a sensor has been silent (simulated seconds)."""
-
-    def __init__(self) -> None:
-        self.last_s = 0.0
-
-    def seen(self, now_s: float) -> None:
-        self.last_s = now_s
-
-    def silent_for(self, now_s: float) -> float:
-        return now_s - self.last_s
 
 
 def run_episode(
@@ -145,7 +133,7 @@ def _loop(
 ) -> None:
     limits = scenario.limits
     pending: RgbdFrame | None = None
-    camera_watch, pose_watch = _SilenceWatch(), _SilenceWatch()
+    last_pose_s = last_frame_s = 0.0  # simulated time each sensor last delivered
     driven_m = 0.0
     last_xy = ctx.start.xy
     trace.path_xy.append((float(last_xy[0]), float(last_xy[1])))
@@ -165,7 +153,7 @@ def _loop(
         frame = sim.read_camera() if needs_camera else None
         if frame is not None:
             pending = frame
-            camera_watch.seen(now)
+            last_frame_s = now
             if recorder is not None:
                 recorder.camera(now, frame)
         if not sim.is_control_step():
@@ -178,8 +166,10 @@ def _loop(
         trace.stamps_s.append(now)
         pose: PoseStamped | None = sim.read_pose()
         if pose is not None:
-            pose_watch.seen(now)
-        silent = _silent_sensor(needs_camera, camera_watch, pose_watch, now, config)
+            last_pose_s = now
+        silent = silent_sensor(
+            now, last_pose_s, last_frame_s, needs_camera, config.sensor_timeout_s
+        )
         if silent:
             trace.stop_reason, trace.fault = "fault", silent
             log.error("%s", silent)
@@ -214,21 +204,6 @@ def _loop(
             ahead_s = now - (time.perf_counter() - wall_t0)
             if ahead_s > 0:
                 time.sleep(ahead_s)
-
-
-def _silent_sensor(
-    needs_camera: bool,
-    camera: _SilenceWatch,
-    pose: _SilenceWatch,
-    now_s: float,
-    config: AgentConfig,
-) -> str | None:
-    limit = config.sensor_timeout_s
-    if pose.silent_for(now_s) > limit:
-        return f"pose sensor silent for {pose.silent_for(now_s):.1f} s (limit {limit:g} s)"
-    if needs_camera and camera.silent_for(now_s) > limit:
-        return f"camera silent for {camera.silent_for(now_s):.1f} s (limit {limit:g} s)"
-    return None
 
 
 def _result(

@@ -22,6 +22,7 @@ from testbench.runner.on_robot.devices import Devices
 from testbench.runner.on_robot.pacing import Waiter, WallClockWaiter
 from testbench.runner.on_robot.signals import StopRequest
 from testbench.runner.on_robot.task import Task
+from testbench.runner.sensor_silence import silent_sensor
 
 log = logging.getLogger(__name__)
 
@@ -130,7 +131,9 @@ def drive(
                     frame = dataclasses.replace(
                         frame, camera_pose=camera_pose(latest.pose, camera_mount)
                     )
-            silent = _silence(now, last_pose_s, last_frame_s, needs_camera, settings)
+            silent = silent_sensor(
+                now, last_pose_s, last_frame_s, needs_camera, settings.sensor_timeout_s
+            )
             if silent:
                 raise SensorFault(silent)
             trace.control_steps += 1
@@ -219,17 +222,6 @@ def _settle(
     if last is not None:
         trace.stamps_s.append(clock.now_s() - t0_s)
         trace.poses.append(task.to_start_frame(last.pose))
-
-
-def _silence(
-    now_s: float, pose_s: float, frame_s: float, needs_camera: bool, settings: LoopSettings
-) -> str | None:
-    limit = settings.sensor_timeout_s
-    if now_s - pose_s > limit:
-        return f"pose sensor silent for {now_s - pose_s:.1f} s (limit {limit:g} s)"
-    if needs_camera and now_s - frame_s > limit:
-        return f"camera silent for {now_s - frame_s:.1f} s (limit {limit:g} s)"
-    return None
 
 
 __all__ = ["POSE_HOLD_S", "DriveTrace", "LoopProgress", "LoopSettings", "drive"]
