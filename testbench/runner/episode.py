@@ -113,7 +113,9 @@ def run_episode(
         collisions = sim.collisions
         sim.close()
     wall_time_s = time.perf_counter() - wall_start
-    result = _result(scenario, seed, ctx, trace, collisions, sim_time_s, wall_time_s, options)
+    result = episode_result(
+        scenario, seed, ctx, trace, collisions, sim_time_s, wall_time_s, options
+    )
     if recorder is not None:
         recorder.finish(result, trace)
     return result, trace, ctx
@@ -206,7 +208,7 @@ def _loop(
                 time.sleep(ahead_s)
 
 
-def _result(
+def episode_result(
     scenario: Scenario,
     seed: int,
     ctx: EpisodeContext,
@@ -216,6 +218,8 @@ def _result(
     wall_time_s: float,
     options: RunOptions,
 ) -> Result:
+    """The Result of an episode from its trace (world frame) and ground truth in `ctx`; the
+    on-robot runner builds its result.json through this too."""
     path = np.asarray(trace.path_xy, dtype=float)
     metrics = episode_metrics(
         path,
@@ -260,4 +264,4 @@ def _result(
     return result
 
 
-__all__ = ["EpisodeTrace", "Progress", "RunOptions", "run_episode"]
+__all__ = ["EpisodeTrace", "Progress", "RunOptions", "episode_result", "run_episode"]

@@ -29,7 +29,7 @@ from testbench.scenario.issues import (
 )
 
 # The scenario format's strict base: frozen, unknown keys reported with a did-you-mean.
-from testbench.scenario.models import _Strict, did_you_mean
+from testbench.scenario.models import StrictModel, did_you_mean
 from testbench.scenario.source import Issue, Source, YamlSyntaxError, parse_yaml
 
 HARDWARE_FORMAT = "testbench-hardware/v1"
@@ -43,7 +43,7 @@ Positive = Annotated[float, Strict(), Field(gt=0.0)]
 Fraction = Annotated[float, Strict(), Field(ge=0.0, le=1.0)]
 
 
-class CanBase(_Strict):
+class CanBase(StrictModel):
     """The Hexmove base on a CAN bus (python-can)."""
 
     backend: Literal["can"]
@@ -58,7 +58,7 @@ class CanBase(_Strict):
         return f"CAN {self.interface}:{self.channel} at {self.bitrate} bit/s"
 
 
-class SerialBase(_Strict):
+class SerialBase(StrictModel):
     """The Hexmove base through the CAN2COM hub (USB serial)."""
 
     backend: Literal["serial"]
@@ -72,7 +72,7 @@ class SerialBase(_Strict):
         return f"serial {self.port} at {self.baud} baud"
 
 
-class OrbbecCameraConfig(_Strict):
+class OrbbecCameraConfig(StrictModel):
     """The Orbbec Gemini 336L (pyorbbecsdk2): colour and depth stream profiles."""
 
     backend: Literal["orbbec"]
@@ -95,7 +95,7 @@ class OrbbecCameraConfig(_Strict):
         return f"orbbec {self.width}x{self.height} at {self.fps} fps"
 
 
-class RealsensePoseConfig(_Strict):
+class RealsensePoseConfig(StrictModel):
     """The Intel RealSense T265 (pyrealsense2 2.53.1)."""
 
     backend: Literal["realsense"]
@@ -109,7 +109,7 @@ class RealsensePoseConfig(_Strict):
         return f"realsense T265{serial}"
 
 
-class ControlConfig(_Strict):
+class ControlConfig(StrictModel):
     """Loop timing on the robot (wall clock)."""
 
     rate_hz: Positive = Field(20.0, description="agent control rate, Hz")
@@ -118,7 +118,7 @@ class ControlConfig(_Strict):
     )
 
 
-class HttpDetectorConfig(_Strict):
+class HttpDetectorConfig(StrictModel):
     """A Grounded-SAM-2-style detection server (POST {url}/detect, open vocabulary)."""
 
     backend: Literal["http"]
@@ -137,7 +137,7 @@ class HttpDetectorConfig(_Strict):
         return f"http {self.url} (timeout {self.timeout_s:g} s, {self.retries} retries)"
 
 
-class TorchScriptDetectorConfig(_Strict):
+class TorchScriptDetectorConfig(StrictModel):
     """A scripted detection model run in-process (torch: the `embed` extra)."""
 
     backend: Literal["torchscript"]
@@ -163,7 +163,7 @@ DetectorConfig = Annotated[
 ]
 
 
-class HardwareConfig(_Strict):
+class HardwareConfig(StrictModel):
     """One hardware.yaml: the robot model and the driver of each device."""
 
     format: Literal["testbench-hardware/v1"] = "testbench-hardware/v1"

@@ -52,7 +52,7 @@ def did_you_mean(name: str, options: list[str] | tuple[str, ...]) -> str:
     return f" (did you mean '{hint[0]}'?)" if hint else ""
 
 
-class _Strict(BaseModel):
+class StrictModel(BaseModel):
     """Base of every model: frozen, no unknown keys (reported with a suggestion)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
@@ -72,7 +72,7 @@ class _Strict(BaseModel):
         return data
 
 
-class Room(_Strict):
+class Room(StrictModel):
     """An axis-aligned rectangle [min, max] in metres; its four walls are generated."""
 
     name: Str | None = Field(None, description="the room's name; default room_<n> (1-based)")
@@ -90,7 +90,7 @@ class Room(_Strict):
         return self
 
 
-class Door(_Strict):
+class Door(StrictModel):
     """An opening in a wall, centred at `at`; it must lie on one (generated or extra) wall."""
 
     at: Vec2 = Field(description="centre of the opening on the wall's centre line [x, y], m")
@@ -98,7 +98,7 @@ class Door(_Strict):
     leaf: Bool = Field(False, description="add an open door panel beside the opening")
 
 
-class Wall(_Strict):
+class Wall(StrictModel):
     """An extra straight wall segment from `from` to `to`."""
 
     model_config = ConfigDict(populate_by_name=True)
@@ -115,7 +115,7 @@ class Wall(_Strict):
         return self
 
 
-class WorldObject(_Strict):
+class WorldObject(StrictModel):
     """One object of the asset library placed on the floor."""
 
     model_config = ConfigDict(populate_by_name=True)
@@ -144,7 +144,7 @@ class WorldObject(_Strict):
         return value
 
 
-class World(_Strict):
+class World(StrictModel):
     """The simulated world: rooms (their walls generated), doors, extra walls, objects."""
 
     rooms: list[Room] = Field(default_factory=list, description="axis-aligned rooms")
@@ -155,35 +155,35 @@ class World(_Strict):
     floor_color: Color = Field((0.8, 0.8, 0.8), description="RGB in 0..1")
 
 
-class Start(_Strict):
+class Start(StrictModel):
     """Where the robot starts."""
 
     at: Vec2 = Field(description="[x, y] of the robot's centre, m")
     yaw: Num = Field(0.0, description="heading, degrees CCW from +x")
 
 
-class Robot(_Strict):
+class Robot(StrictModel):
     """Which robot (a robots/*/robot.yaml) and where it starts."""
 
     model: Str = Field("hexmove_trigger_a", description="the `name` of a robots/*/robot.yaml")
     start: Start
 
 
-class Goal(_Strict):
+class Goal(StrictModel):
     """Where the instruction leads; a run succeeds when the agent stops within radius."""
 
     at: Vec2 = Field(description="[x, y], m")
     radius: Positive = Field(3.0, description="success radius, m (VLN-CE: 3.0)")
 
 
-class Limits(_Strict):
+class Limits(StrictModel):
     """Budgets that end a run (stop_reason time_limit or distance_limit)."""
 
     time_s: Positive = Field(300.0, description="simulated seconds before giving up")
     distance_m: Positive = Field(100.0, description="longest drive before giving up, m")
 
 
-class CameraSettings(_Strict):
+class CameraSettings(StrictModel):
     """The RGB-D camera's nominal model (defaults: robot.yaml preset sim_default)."""
 
     width: Annotated[int, Strict(), Field(gt=0)] = Field(320, description="pixels")
@@ -194,20 +194,20 @@ class CameraSettings(_Strict):
     )
 
 
-class PoseSettings(_Strict):
+class PoseSettings(StrictModel):
     """The pose sensor's nominal model (default: the T265 drift in robot.yaml)."""
 
     drift_per_m: NonNegative = Field(0.01, description="nominal drift, metres per metre driven")
 
 
-class Sensors(_Strict):
+class Sensors(StrictModel):
     """The sensors' nominal models; faults add degradations on top."""
 
     camera: CameraSettings = Field(default_factory=lambda: CameraSettings.model_validate({}))
     pose: PoseSettings = Field(default_factory=lambda: PoseSettings.model_validate({}))
 
 
-class Agent(_Strict):
+class Agent(StrictModel):
     """Which agent drives and how it is configured."""
 
     kind: Literal["gcvln", "reference", "landmark"] = Field(
@@ -222,7 +222,7 @@ class Agent(_Strict):
     )
 
 
-class _Fault(_Strict):
+class _Fault(StrictModel):
     """A degradation active from start_s for duration_s."""
 
     start_s: NonNegative = Field(0.0, description="simulated time it starts, s")
@@ -359,7 +359,7 @@ FAULT_TYPES: tuple[str, ...] = (
 StopReason = Literal["stopped", "search_bound", "time_limit", "distance_limit", "fault"]
 
 
-class Expect(_Strict):
+class Expect(StrictModel):
     """What must hold after the run; every key given must hold."""
 
     success: Bool | None = None
@@ -369,7 +369,7 @@ class Expect(_Strict):
     stop_reason: StopReason | None = None
 
 
-class Scenario(_Strict):
+class Scenario(StrictModel):
     """One scenario file of format testbench/v1, validated."""
 
     format: Literal["testbench/v1"] = Field(description="always testbench/v1")

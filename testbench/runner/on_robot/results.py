@@ -6,8 +6,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from testbench.runner.episode import EpisodeTrace, RunOptions
-from testbench.runner.episode import _result as episode_result
+from testbench.runner.episode import EpisodeTrace, RunOptions, episode_result
 from testbench.runner.expectations import EXIT_FAULT, exit_status
 from testbench.runner.on_robot.loop import DriveTrace
 from testbench.runner.on_robot.task import OdomContext, Task
