@@ -96,64 +96,29 @@ def _rgba(rgb: tuple[float, float, float], shade: float = 1.0) -> list[float]:
 
 def _shape_ids(cid: int, part: Part, rgb: tuple[float, float, float]) -> tuple[int, int]:
     colour = _rgba(part.color if part.color is not None else rgb, part.shade)
+    size: dict[str, object]
     if part.kind == "box":
-        vis = p.createVisualShape(
-            p.GEOM_BOX,
-            halfExtents=part.half_extents,
-            rgbaColor=colour,
-            visualFramePosition=part.centre,
-            physicsClientId=cid,
-        )
-        col = (
-            p.createCollisionShape(
-                p.GEOM_BOX,
-                halfExtents=part.half_extents,
-                collisionFramePosition=part.centre,
-                physicsClientId=cid,
-            )
-            if part.collides
-            else -1
-        )
+        geom, size = p.GEOM_BOX, {"halfExtents": part.half_extents}
+        collision_size = size
     elif part.kind == "cylinder":
-        vis = p.createVisualShape(
-            p.GEOM_CYLINDER,
-            radius=part.radius,
-            length=part.length,
-            rgbaColor=colour,
-            visualFramePosition=part.centre,
-            physicsClientId=cid,
-        )
-        col = (
-            p.createCollisionShape(
-                p.GEOM_CYLINDER,
-                radius=part.radius,
-                height=part.length,
-                collisionFramePosition=part.centre,
-                physicsClientId=cid,
-            )
-            if part.collides
-            else -1
-        )
+        geom, size = p.GEOM_CYLINDER, {"radius": part.radius, "length": part.length}
+        # createCollisionShape calls a cylinder's length its height
+        collision_size = {"radius": part.radius, "height": part.length}
     elif part.kind == "sphere":
-        vis = p.createVisualShape(
-            p.GEOM_SPHERE,
-            radius=part.radius,
-            rgbaColor=colour,
-            visualFramePosition=part.centre,
-            physicsClientId=cid,
-        )
-        col = (
-            p.createCollisionShape(
-                p.GEOM_SPHERE,
-                radius=part.radius,
-                collisionFramePosition=part.centre,
-                physicsClientId=cid,
-            )
-            if part.collides
-            else -1
-        )
+        geom, size = p.GEOM_SPHERE, {"radius": part.radius}
+        collision_size = size
     else:
         raise ValueError(f"unknown part kind {part.kind!r}")
+    vis = p.createVisualShape(
+        geom, rgbaColor=colour, visualFramePosition=part.centre, physicsClientId=cid, **size
+    )
+    col = (
+        p.createCollisionShape(
+            geom, collisionFramePosition=part.centre, physicsClientId=cid, **collision_size
+        )
+        if part.collides
+        else -1
+    )
     return col, vis
 
 
