@@ -16,7 +16,8 @@ SPEED_SET = 0x12
 @pytest.mark.slow
 @pytest.mark.parametrize("base", ["can", "serial"])
 def test_hall_through_the_bus_driver(base: str, tmp_path: Path) -> None:
-    result = run(HALL, agent__kind="reference", base=base, out_dir=tmp_path)
+    # The flagship as it is (the GC-VLN agent), every command through the real driver.
+    result = run(HALL, base=base, out_dir=tmp_path)
     assert result.success and result.base == base and result.collisions == 0
     recording = read_recording(tmp_path / "run.mcap")
     assert recording.message_counts["/base/frames"] > 1000
