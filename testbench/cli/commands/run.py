@@ -6,6 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from testbench.cli.options import add_set_option
 from testbench.errors import BadInputError
 
 NAME = "run"
@@ -17,13 +18,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("scenario", metavar="SCENARIO.yaml", help="scenario file (testbench/v1)")
     parser.add_argument("--out", metavar="DIR", help="output folder (default runs/<name>-<time>/)")
     parser.add_argument("--seed", type=int, help="override the scenario's seed")
-    parser.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a scenario key by dotted path, e.g. agent.ablation=no_backtracking",
+    add_set_option(
+        parser, "override a scenario key by dotted path, e.g. agent.ablation=no_backtracking"
     )
     parser.add_argument("--gui", action="store_true", help="open PyBullet's window")
     parser.add_argument("--realtime", action="store_true", help="pace to the wall clock")

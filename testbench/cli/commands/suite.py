@@ -7,6 +7,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from testbench.cli.options import add_set_option
+
 NAME = "suite"
 HELP = "run a library of scenarios in worker processes; summary.json, summary.md, JUnit"
 ORDER = 20
@@ -18,14 +20,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
     parser.add_argument("--seeds", type=int, default=1, help="seeds per scenario (default 1)")
     parser.add_argument("--junit", metavar="FILE", help="write a JUnit XML report")
-    parser.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a key in every scenario, e.g. agent.ablation=no_backtracking",
-    )
+    add_set_option(parser, "override a key in every scenario, e.g. agent.ablation=no_backtracking")
     parser.add_argument("--no-record", action="store_true", help="do not write run.mcap files")
 
 

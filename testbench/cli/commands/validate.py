@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from testbench.cli.options import add_set_option
+
 NAME = "validate"
 HELP = "check scenario files (format testbench/v1); exit 2 if any is bad"
 ORDER = 30
@@ -12,14 +14,7 @@ ORDER = 30
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("files", nargs="+", metavar="FILE", help="scenario YAML files")
-    parser.add_argument(
-        "--set",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        dest="overrides",
-        help="override a key before checking, e.g. goal.radius=3 (repeatable)",
-    )
+    add_set_option(parser, "override a key before checking, e.g. goal.radius=3 (repeatable)")
 
 
 def run(args: argparse.Namespace) -> int:
