@@ -21,6 +21,7 @@ from testbench.hal.can_base import CanBaseDriver
 from testbench.hal.clock import ManualClock
 from testbench.hal.constants import TRIGGER_A_SPEC
 from testbench.hal.framelog import FrameLog
+from testbench.hal.hil import HilRig
 from testbench.hal.serial_base import SerialBaseDriver
 from testbench.hal.transport import CanTransport
 
@@ -57,6 +58,19 @@ class Rig:
             self.step(PHYSICS_DT_S)
             ready = getattr(self.driver, "ready", True)
         raise AssertionError("driver did not come up within 1 s")
+
+
+def drive_hil(
+    rig: HilRig, clock: ManualClock, plant: IdealPlant, twist: Twist, physics_steps: int
+) -> None:
+    """Step the clock, the plant and the bus at 240 Hz for `physics_steps` steps, sending `twist`
+    every 12th step (20 Hz) while the driver is ready."""
+    for i in range(physics_steps):
+        if i % 12 == 0 and rig.driver.ready:
+            rig.driver.send(twist)
+        clock.advance(1 / 240)
+        plant.step(1 / 240)
+        rig.tick()
 
 
 def available_backends() -> list[str]:

@@ -63,6 +63,14 @@ def _jog(*args: str, timeout_s: float = 20.0) -> tuple[subprocess.CompletedProce
     return subprocess.CompletedProcess(proc.args, proc.returncode, out, first + err), elapsed_s
 
 
+def _start_jog(port: str, vx_m_s: str) -> subprocess.Popen[str]:
+    """Start jog on the serial `port` at `vx_m_s` for 20 s (the test ends it earlier)."""
+    args = ["--base", "serial", "--port", port, "--vx", vx_m_s, "--duration-s", "20"]
+    return subprocess.Popen(
+        [*TESTBENCH, "jog", *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
+
+
 def test_jog_drives_the_chassis_and_ends_with_zero(chassis: tuple[str, Path, int]) -> None:
     port, record, _ = chassis
     result, _ = _jog("--base", "serial", "--port", port, "--vx", "0.2", "--duration-s", "2")
@@ -82,23 +90,7 @@ def test_jog_drives_the_chassis_and_ends_with_zero(chassis: tuple[str, Path, int
 
 def test_jog_exits_3_soon_after_the_chassis_goes_silent(chassis: tuple[str, Path, int]) -> None:
     port, record, chassis_pid = chassis
-    proc = subprocess.Popen(
-        [
-            *TESTBENCH,
-            "jog",
-            "--base",
-            "serial",
-            "--port",
-            port,
-            "--vx",
-            "0.2",
-            "--duration-s",
-            "20",
-        ],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
+    proc = _start_jog(port, "0.2")
     assert proc.stdout is not None
     assert proc.stdout.readline().startswith("connected")
     time.sleep(0.5)
@@ -133,23 +125,7 @@ def test_jog_exits_3_within_2_s_when_nothing_answers() -> None:
 
 def test_ctrl_c_during_jog_commands_zero(chassis: tuple[str, Path, int]) -> None:
     port, record, _ = chassis
-    proc = subprocess.Popen(
-        [
-            *TESTBENCH,
-            "jog",
-            "--base",
-            "serial",
-            "--port",
-            port,
-            "--vx",
-            "0.3",
-            "--duration-s",
-            "20",
-        ],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
+    proc = _start_jog(port, "0.3")
     assert proc.stdout is not None
     assert proc.stdout.readline().startswith("connected")
     time.sleep(0.6)

@@ -13,7 +13,7 @@ from testbench.hal import hexstd
 from testbench.hal.clock import ManualClock
 from testbench.hal.hil import build_hil_base
 
-from .harness import make_rig
+from .harness import drive_hil, make_rig
 
 
 @pytest.mark.parametrize("kind", ["can", "serial"])
@@ -98,12 +98,7 @@ def test_dropped_and_delayed_frames_still_drive_and_track_odometry() -> None:
     faults = ChassisFaults(can_frame_drop=0.3, rx_frame_drop=0.2, delay_s=0.03, seed=7)
     rig = build_hil_base("can", plant.apply, plant.measured, clock, faults=faults)
     try:
-        for i in range(240 * 3):
-            if i % 12 == 0 and rig.driver.ready:
-                rig.driver.send(Twist(0.2, 0.0, 0.0))
-            clock.advance(1 / 240)
-            plant.step(1 / 240)
-            rig.tick()
+        drive_hil(rig, clock, plant, Twist(0.2, 0.0, 0.0), 240 * 3)
         assert rig.chassis.dropped_tx > 100 and rig.chassis.dropped_rx > 10
         assert rig.driver.state().odom.x == pytest.approx(
             rig.chassis.wheel_distances_m[2] / (3**0.5 / 2), abs=0.03

@@ -10,6 +10,8 @@ from testbench.errors import BadInputError
 from testbench.hal.clock import ManualClock
 from testbench.hal.hil import build_hil_base
 
+from .harness import drive_hil
+
 
 def _drive(kind: str) -> tuple[list[tuple[float, str, int, str]], float]:
     clock = ManualClock()
@@ -21,12 +23,7 @@ def _drive(kind: str) -> tuple[list[tuple[float, str, int, str]], float]:
         plant.apply(twist)
 
     rig = build_hil_base(kind, set_velocity, plant.measured, clock)
-    for i in range(240 * 2):
-        if i % 12 == 0 and rig.driver.ready:
-            rig.driver.send(Twist(0.0, 0.2, 0.0))
-        clock.advance(1 / 240)
-        plant.step(1 / 240)
-        rig.tick()
+    drive_hil(rig, clock, plant, Twist(0.0, 0.2, 0.0), 240 * 2)
     rig.close()
     assert applied[-1] == Twist()  # closing reached the simulated base
     frames = [(f.stamp_s, f.direction, f.id, f.data) for f in rig.frames]
