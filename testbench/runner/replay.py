@@ -461,6 +461,14 @@ def topdown_data(recording: Recording, truth: EpisodeTruth, metrics: EpisodeMetr
     )
 
 
+REPLAY_DIR = "replay"
+
+
+def default_replay_dir(recording_path: Path | str) -> Path:
+    """Where a replay writes when not told: `replay/` in the recording's folder."""
+    return Path(recording_path).parent / REPLAY_DIR
+
+
 def replay(
     path: Path | str,
     out_dir: Path | str | None = None,
@@ -469,7 +477,8 @@ def replay(
 ) -> ReplayOutput:
     """Recompute an episode's metrics from its recording and redraw its picture.
 
-    Writes OUT/result.json and OUT/topdown.png; OUT defaults to the recording's folder.
+    Writes OUT/result.json and OUT/topdown.png; OUT defaults to `replay/` beside the recording
+    (REPLAY_DIR), so the run's own result.json and topdown.png stay as they were.
     `truth` replaces the ground truth rebuilt from the embedded scenario (for tests).
     """
     from testbench.report.topdown import draw_topdown
@@ -478,7 +487,7 @@ def replay(
     truth = truth if truth is not None else truth_from_recording(recording)
     metrics = recompute_metrics(recording, truth)
     result = replay_result(recording, truth, metrics)
-    out = Path(out_dir) if out_dir is not None else recording.path.parent
+    out = Path(out_dir) if out_dir is not None else default_replay_dir(recording.path)
     out.mkdir(parents=True, exist_ok=True)
     result_path = out / "result.json"
     result_path.write_text(

@@ -20,7 +20,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="DIR",
         type=Path,
         default=None,
-        help="where to write result.json and topdown.png (default: the recording's folder)",
+        help=(
+            "where to write result.json and topdown.png (default: replay/ in the recording's"
+            " folder, so the run's own files are kept)"
+        ),
     )
 
 
