@@ -9,8 +9,10 @@ from __future__ import annotations
 import importlib
 import logging
 import pkgutil
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
+
+from testbench.errors import BadInputError
 
 log = logging.getLogger(__name__)
 
@@ -28,6 +30,16 @@ def group_names() -> list[str]:
     )
 
 
+def check_group_names(names: Sequence[str]) -> None:
+    """BadInputError (exit 2) naming the known groups when any of `names` is not one."""
+    known = group_names()
+    unknown = [n for n in names if n not in known]
+    if unknown:
+        which = ", ".join(f"'{n}'" for n in unknown)
+        noun = "group" if len(unknown) == 1 else "groups"
+        raise BadInputError(f"unknown bench {noun} {which}; known: {', '.join(known)}")
+
+
 def figure_groups() -> list[tuple[str, Measure]]:
     groups = []
     for name in group_names():
@@ -41,6 +53,11 @@ def measure_all(
     only: list[str] | None = None,
     progress: Callable[[str], None] | None = None,
 ) -> dict[str, Any]:
+    """Every group's figures (or only those named in `only`), merged into one flat dict.
+
+    BadInputError (exit 2) before anything is measured when `only` names an unknown group."""
+    if only:
+        check_group_names(only)
     out: dict[str, Any] = {}
     for name, measure in figure_groups():
         if only and name not in only:

@@ -19,7 +19,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         action="append",
         default=None,
         metavar="GROUP",
-        help="run only this figure group (repeatable); groups: " + ", ".join(_group_names()),
+        help="run only this figure group (repeatable; an unknown name is exit 2); groups: "
+        + ", ".join(_group_names()),
     )
 
 
