@@ -26,7 +26,7 @@ from testbench.report.style import COLORS, lighten
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
-    from testbench.runner.recorder import PlanSnapshot
+    from testbench.runner.recording_messages import PlanSnapshot
     from testbench.world.layout import Layout
 
 XY = tuple[float, float]

@@ -11,13 +11,13 @@ from typing import Any
 import numpy as np
 
 from gcvln.geometry.grid import GridFrame
-from testbench.runner.recorder import (
+from testbench.runner.foxglove_geometry import occupancy_values
+from testbench.runner.recording_messages import (
     Backtrack,
     ConstraintRegion,
     ObjectMark,
     PlanSnapshot,
     PlanWaypoint,
-    occupancy_values,
 )
 
 

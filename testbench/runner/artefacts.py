@@ -192,6 +192,6 @@ class ArtefactWriter:
 
 def _map_from_odom(ctx: EpisodeContext) -> Any:
     """4x4 map <- odom: the odom frame is the start pose (drift is not known to the plan)."""
-    from testbench.runner.recorder import pose2d_matrix
+    from testbench.runner.foxglove_geometry import pose2d_matrix
 
     return pose2d_matrix(ctx.start)

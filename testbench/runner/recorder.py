@@ -25,7 +25,7 @@ import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any
 
 import cv2
 import foxglove
@@ -39,207 +39,58 @@ from gcvln.geometry.grid import GridFrame
 from gcvln.types import CameraIntrinsics, Pose2D, RgbdFrame
 from testbench.errors import BadInputError
 from testbench.lifetime import ClosesOnExit
+from testbench.runner.foxglove_geometry import (
+    color,
+    depth_to_mm,
+    frame_transform,
+    log_time_ns,
+    matrix_quaternion,
+    occupancy_values,
+    pose2d_matrix,
+    quaternion,
+    timestamp,
+    vector3,
+    yaw_quaternion,
+)
+from testbench.runner.recording_messages import (
+    Backtrack,
+    BusFrame,
+    ConstraintRegion,
+    ObjectMark,
+    PlanSnapshot,
+    PlanWaypoint,
+)
+from testbench.runner.recording_topics import (
+    BASE_FRAME,
+    CAMERA_FRAME,
+    EPISODE_METADATA,
+    JSON_SCHEMAS,
+    MAP_FRAME,
+    OCCUPANCY_FREE,
+    OCCUPANCY_OCCUPIED,
+    OCCUPANCY_UNKNOWN,
+    ODOM_FRAME,
+    RECORDING_FORMAT,
+    RESULT_ATTACHMENT,
+    RESULT_METADATA,
+    SCENARIO_ATTACHMENT,
+    TOPIC_BASE_FRAMES,
+    TOPIC_CALIBRATION,
+    TOPIC_COLOR,
+    TOPIC_DEPTH,
+    TOPIC_EVAL_COLLISION,
+    TOPIC_EVAL_PLAN,
+    TOPIC_EVAL_POSE,
+    TOPIC_EVAL_STOP,
+    TOPIC_EVENTS,
+    TOPIC_MAP,
+    TOPIC_OBJECTS,
+    TOPIC_PLAN,
+    TOPIC_POSE,
+    TOPIC_TF,
+)
 
 log = logging.getLogger(__name__)
-
-RECORDING_FORMAT = "testbench-recording/1"
-EPISODE_METADATA = "testbench.episode"
-RESULT_METADATA = "testbench.result"
-SCENARIO_ATTACHMENT = "scenario.yaml"
-RESULT_ATTACHMENT = "result.json"
-
-MAP_FRAME = "map"
-ODOM_FRAME = "odom"
-BASE_FRAME = "base_link"
-CAMERA_FRAME = "camera"  # the colour camera's optical frame (x right, y down, z forward)
-
-TOPIC_COLOR = "/camera/color"
-TOPIC_DEPTH = "/camera/depth"
-TOPIC_CALIBRATION = "/camera/calibration"
-TOPIC_TF = "/tf"
-TOPIC_POSE = "/robot/pose"
-TOPIC_MAP = "/map"
-TOPIC_OBJECTS = "/objects"
-TOPIC_PLAN = "/plan"
-TOPIC_EVENTS = "/agent/events"
-TOPIC_BASE_FRAMES = "/base/frames"
-TOPIC_EVAL_POSE = "/eval/pose"
-TOPIC_EVAL_COLLISION = "/eval/collision"
-TOPIC_EVAL_PLAN = "/eval/plan"
-TOPIC_EVAL_STOP = "/eval/stop"
-
-OCCUPANCY_UNKNOWN = -1
-OCCUPANCY_FREE = 0
-OCCUPANCY_OCCUPIED = 100
-
-_NUMBER = {"type": "number"}
-_JSON_SCHEMAS: dict[str, tuple[str, dict[str, Any]]] = {
-    TOPIC_BASE_FRAMES: (
-        "testbench.BusFrame",
-        {
-            "type": "object",
-            "properties": {
-                "stamp_s": _NUMBER,
-                "direction": {"type": "string", "enum": ["tx", "rx"]},
-                "id": {"type": "integer"},
-                "data": {"type": "string", "description": "payload bytes, lower-case hex"},
-            },
-            "required": ["stamp_s", "direction", "id", "data"],
-        },
-    ),
-    TOPIC_EVAL_POSE: (
-        "testbench.PoseSample",
-        {
-            "type": "object",
-            "description": "ground-truth pose in map (x, y m; yaw_rad), odometry pose in odom",
-            "properties": {
-                "t_s": _NUMBER,
-                "x": _NUMBER,
-                "y": _NUMBER,
-                "yaw_rad": _NUMBER,
-                "odom": {"type": ["array", "null"], "items": _NUMBER},
-            },
-            "required": ["t_s", "x", "y", "yaw_rad"],
-        },
-    ),
-    TOPIC_EVAL_COLLISION: (
-        "testbench.Collision",
-        {
-            "type": "object",
-            "properties": {"t_s": _NUMBER, "x": _NUMBER, "y": _NUMBER, "other": {"type": "string"}},
-            "required": ["t_s"],
-        },
-    ),
-    TOPIC_EVAL_PLAN: (
-        "testbench.PlanSnapshot",
-        {
-            "type": "object",
-            "properties": {
-                "t_s": _NUMBER,
-                "frame_id": {"type": "string"},
-                "waypoints": {"type": "array"},
-                "backtracks": {"type": "array"},
-                "regions": {"type": "array"},
-            },
-            "required": ["t_s", "waypoints"],
-        },
-    ),
-    TOPIC_EVAL_STOP: (
-        "testbench.Stop",
-        {
-            "type": "object",
-            "properties": {
-                "t_s": _NUMBER,
-                "reason": {"type": "string"},
-                "agent_stopped": {"type": "boolean"},
-                "collisions": {"type": ["integer", "null"]},
-            },
-            "required": ["t_s", "reason", "agent_stopped"],
-        },
-    ),
-}
-
-
-# ---------------------------------------------------------------------------------------------
-# What the agent and the runner hand the recorder (plain data, also read back by replay)
-
-
-@dataclass(frozen=True)
-class ObjectMark:
-    """An object instance to draw: centre (x, y, z) and size (x, y, z) in metres, yaw in rad."""
-
-    instance: str
-    label: str
-    center_xyz: tuple[float, float, float]
-    size_xyz: tuple[float, float, float] = (0.5, 0.5, 0.5)
-    yaw_rad: float = 0.0
-    confidence: float = 1.0
-
-
-@dataclass(frozen=True)
-class PlanWaypoint:
-    """A solved waypoint: `order` is its 1-based position in the tree's visiting order, `level`
-    its depth in the navigation tree, `node` the graph node it solves; status is one of
-    planned, current, reached, abandoned."""
-
-    order: int
-    xy: tuple[float, float]
-    node: str = ""
-    level: int = 0
-    status: str = "planned"
-
-
-@dataclass(frozen=True)
-class Backtrack:
-    """A backtrack in the navigation tree: the robot went back from from_xy to to_xy."""
-
-    from_xy: tuple[float, float]
-    to_xy: tuple[float, float]
-    level: int = 0
-
-
-@dataclass(frozen=True)
-class ConstraintRegion:
-    """The feasible region of one node's constraints, as a polygon (x, y) in metres."""
-
-    node: str
-    polygon_xy: tuple[tuple[float, float], ...]
-    kind: str = ""
-
-
-@dataclass(frozen=True)
-class PlanSnapshot:
-    """The agent's whole plan at one time (each snapshot replaces the previous one)."""
-
-    waypoints: tuple[PlanWaypoint, ...] = ()
-    backtracks: tuple[Backtrack, ...] = ()
-    regions: tuple[ConstraintRegion, ...] = ()
-    frame_id: str = ODOM_FRAME
-
-    def to_json_dict(self) -> dict[str, Any]:
-        return asdict(self)
-
-    @classmethod
-    def from_json_dict(cls, data: Mapping[str, Any]) -> PlanSnapshot:
-        def xy(value: Sequence[float]) -> tuple[float, float]:
-            return (float(value[0]), float(value[1]))
-
-        return cls(
-            waypoints=tuple(
-                PlanWaypoint(
-                    order=int(w["order"]),
-                    xy=xy(w["xy"]),
-                    node=str(w.get("node", "")),
-                    level=int(w.get("level", 0)),
-                    status=str(w.get("status", "planned")),
-                )
-                for w in data.get("waypoints", ())
-            ),
-            backtracks=tuple(
-                Backtrack(xy(b["from_xy"]), xy(b["to_xy"]), int(b.get("level", 0)))
-                for b in data.get("backtracks", ())
-            ),
-            regions=tuple(
-                ConstraintRegion(
-                    str(r["node"]), tuple(xy(p) for p in r["polygon_xy"]), str(r.get("kind", ""))
-                )
-                for r in data.get("regions", ())
-            ),
-            frame_id=str(data.get("frame_id", ODOM_FRAME)),
-        )
-
-
-class BusFrame(Protocol):
-    """A raw bus frame (testbench.hal.framelog.FrameRecord has this shape)."""
-
-    @property
-    def stamp_s(self) -> float: ...
-    @property
-    def direction(self) -> str: ...
-    @property
-    def id(self) -> int: ...
-    @property
-    def data(self) -> str: ...
 
 
 @dataclass(frozen=True)
@@ -282,98 +133,6 @@ class _Counts:
 
     def add(self, topic: str) -> None:
         self.by_topic[topic] = self.by_topic.get(topic, 0) + 1
-
-
-# ---------------------------------------------------------------------------------------------
-# Geometry helpers (REP-103 frames, quaternions x, y, z, w)
-
-
-def yaw_quaternion(yaw_rad: float) -> tuple[float, float, float, float]:
-    return (0.0, 0.0, math.sin(yaw_rad / 2.0), math.cos(yaw_rad / 2.0))
-
-
-def matrix_quaternion(rotation: npt.ArrayLike) -> tuple[float, float, float, float]:
-    """A 3x3 rotation matrix as a unit quaternion (x, y, z, w) with w >= 0."""
-    r = np.asarray(rotation, dtype=float)
-    trace = r[0, 0] + r[1, 1] + r[2, 2]
-    if trace > 0.0:
-        s = 2.0 * math.sqrt(trace + 1.0)
-        q = ((r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s, s / 4)
-    elif r[0, 0] > r[1, 1] and r[0, 0] > r[2, 2]:
-        s = 2.0 * math.sqrt(1.0 + r[0, 0] - r[1, 1] - r[2, 2])
-        q = (s / 4, (r[0, 1] + r[1, 0]) / s, (r[0, 2] + r[2, 0]) / s, (r[2, 1] - r[1, 2]) / s)
-    elif r[1, 1] > r[2, 2]:
-        s = 2.0 * math.sqrt(1.0 + r[1, 1] - r[0, 0] - r[2, 2])
-        q = ((r[0, 1] + r[1, 0]) / s, s / 4, (r[1, 2] + r[2, 1]) / s, (r[0, 2] - r[2, 0]) / s)
-    else:
-        s = 2.0 * math.sqrt(1.0 + r[2, 2] - r[0, 0] - r[1, 1])
-        q = ((r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, s / 4, (r[1, 0] - r[0, 1]) / s)
-    norm = math.sqrt(sum(c * c for c in q))
-    sign = -1.0 if q[3] < 0 else 1.0
-    x, y, z, w = (sign * c / norm for c in q)
-    return (x, y, z, w)
-
-
-def pose2d_matrix(pose: Pose2D) -> npt.NDArray[np.float64]:
-    c, s = math.cos(pose.yaw), math.sin(pose.yaw)
-    out = np.eye(4)
-    out[:2, :2] = [[c, -s], [s, c]]
-    out[:2, 3] = [pose.x, pose.y]
-    return out
-
-
-def occupancy_values(
-    occupied: npt.NDArray[np.bool_], free: npt.NDArray[np.bool_]
-) -> npt.NDArray[np.int8]:
-    """Boolean layers -> the /map cell values: 100 occupied, 0 free, -1 unknown."""
-    out = np.full(occupied.shape, OCCUPANCY_UNKNOWN, dtype=np.int8)
-    out[free] = OCCUPANCY_FREE
-    out[occupied] = OCCUPANCY_OCCUPIED
-    return out
-
-
-def depth_to_mm(depth_m: npt.NDArray[np.floating]) -> npt.NDArray[np.uint16]:
-    """Metres -> 16UC1 millimetres; 0 stays 0 (no return), non-finite -> 0, clipped at 65.535 m."""
-    d = np.asarray(depth_m, dtype=np.float64)
-    mm = np.where(np.isfinite(d), np.rint(d * 1000.0), 0.0)
-    return np.clip(mm, 0, 65535).astype("<u2")
-
-
-def _ns(t_s: float) -> int:
-    if not math.isfinite(t_s) or t_s < 0.0:
-        raise ValueError(f"recording time must be finite and >= 0 s, got {t_s!r}")
-    return round(t_s * 1e9)
-
-
-def _stamp(t_s: float) -> fm.Timestamp:
-    ns = _ns(t_s)
-    return fm.Timestamp(ns // 1_000_000_000, ns % 1_000_000_000)
-
-
-def _vec(xyz: Sequence[float] | npt.NDArray[np.float64]) -> fm.Vector3:
-    return fm.Vector3(x=float(xyz[0]), y=float(xyz[1]), z=float(xyz[2]))
-
-
-def _quat(q: Sequence[float]) -> fm.Quaternion:
-    return fm.Quaternion(x=float(q[0]), y=float(q[1]), z=float(q[2]), w=float(q[3]))
-
-
-def _color(rgba: Sequence[float]) -> fm.Color:
-    return fm.Color(r=rgba[0], g=rgba[1], b=rgba[2], a=rgba[3])
-
-
-def _transform(t_s: float, parent: str, child: str, matrix: npt.ArrayLike) -> fm.FrameTransform:
-    m = np.asarray(matrix, dtype=float)
-    return fm.FrameTransform(
-        timestamp=_stamp(t_s),
-        parent_frame_id=parent,
-        child_frame_id=child,
-        translation=_vec(m[:3, 3]),
-        rotation=_quat(matrix_quaternion(m[:3, :3])),
-    )
-
-
-# ---------------------------------------------------------------------------------------------
 
 
 class EpisodeRecorder(ClosesOnExit):
@@ -442,7 +201,7 @@ class EpisodeRecorder(ClosesOnExit):
                 message_encoding="json",
                 context=ctx,
             )
-            for topic, (name, schema) in _JSON_SCHEMAS.items()
+            for topic, (name, schema) in JSON_SCHEMAS.items()
         }
         self._gates = {
             TOPIC_COLOR: _RateGate(self.options.color_rate_hz),
@@ -481,7 +240,7 @@ class EpisodeRecorder(ClosesOnExit):
         calibration with each colour image, and base_link -> camera on /tf (from the frame's
         camera pose in odom and the latest odometry pose given to record_pose)."""
         t = self._tick(t_s)
-        ns = _ns(t)
+        ns = log_time_ns(t)
         if self._gates[TOPIC_COLOR].due(t):
             bgr = cv2.cvtColor(np.ascontiguousarray(frame.rgb), cv2.COLOR_RGB2BGR)
             ok, jpeg = cv2.imencode(
@@ -491,7 +250,10 @@ class EpisodeRecorder(ClosesOnExit):
                 raise ValueError("OpenCV could not encode the colour image as JPEG")
             self._color.log(
                 fm.CompressedImage(
-                    timestamp=_stamp(t), frame_id=CAMERA_FRAME, data=jpeg.tobytes(), format="jpeg"
+                    timestamp=timestamp(t),
+                    frame_id=CAMERA_FRAME,
+                    data=jpeg.tobytes(),
+                    format="jpeg",
                 ),
                 log_time=ns,
             )
@@ -503,7 +265,7 @@ class EpisodeRecorder(ClosesOnExit):
                 )
                 self._tf.log(
                     fm.FrameTransforms(
-                        transforms=[_transform(t, BASE_FRAME, CAMERA_FRAME, base_from_camera)]
+                        transforms=[frame_transform(t, BASE_FRAME, CAMERA_FRAME, base_from_camera)]
                     ),
                     log_time=ns,
                 )
@@ -513,7 +275,7 @@ class EpisodeRecorder(ClosesOnExit):
             height, width = mm.shape
             self._depth.log(
                 fm.RawImage(
-                    timestamp=_stamp(t),
+                    timestamp=timestamp(t),
                     frame_id=CAMERA_FRAME,
                     width=width,
                     height=height,
@@ -528,7 +290,7 @@ class EpisodeRecorder(ClosesOnExit):
     def _log_calibration(self, t_s: float, k: CameraIntrinsics) -> None:
         self._calibration.log(
             fm.CameraCalibration(
-                timestamp=_stamp(t_s),
+                timestamp=timestamp(t_s),
                 frame_id=CAMERA_FRAME,
                 width=k.width,
                 height=k.height,
@@ -538,7 +300,7 @@ class EpisodeRecorder(ClosesOnExit):
                 R=[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
                 P=[k.fx, 0.0, k.cx, 0.0, 0.0, k.fy, k.cy, 0.0, 0.0, 0.0, 1.0, 0.0],
             ),
-            log_time=_ns(t_s),
+            log_time=log_time_ns(t_s),
         )
         self.counts.add(TOPIC_CALIBRATION)
 
@@ -547,14 +309,14 @@ class EpisodeRecorder(ClosesOnExit):
         odom. Writes /robot/pose, /tf (map -> odom = ground_truth * odom^-1, odom -> base_link)
         and /eval/pose. Pass every sample the metrics are computed from: replay uses them."""
         t = self._tick(t_s)
-        ns = _ns(t)
+        ns = log_time_ns(t)
         self._pose.log(
             fm.PoseInFrame(
-                timestamp=_stamp(t),
+                timestamp=timestamp(t),
                 frame_id=MAP_FRAME,
                 pose=fm.Pose(
-                    position=_vec((ground_truth.x, ground_truth.y, 0.0)),
-                    orientation=_quat(yaw_quaternion(ground_truth.yaw)),
+                    position=vector3((ground_truth.x, ground_truth.y, 0.0)),
+                    orientation=quaternion(yaw_quaternion(ground_truth.yaw)),
                 ),
             ),
             log_time=ns,
@@ -566,8 +328,8 @@ class EpisodeRecorder(ClosesOnExit):
         self._tf.log(
             fm.FrameTransforms(
                 transforms=[
-                    _transform(t, MAP_FRAME, ODOM_FRAME, map_from_odom),
-                    _transform(t, ODOM_FRAME, BASE_FRAME, pose2d_matrix(odom_pose)),
+                    frame_transform(t, MAP_FRAME, ODOM_FRAME, map_from_odom),
+                    frame_transform(t, ODOM_FRAME, BASE_FRAME, pose2d_matrix(odom_pose)),
                 ]
             ),
             log_time=ns,
@@ -617,11 +379,11 @@ class EpisodeRecorder(ClosesOnExit):
         cols = cells.shape[1]
         self._map.log(
             fm.Grid(
-                timestamp=_stamp(t),
+                timestamp=timestamp(t),
                 frame_id=frame_id,
                 pose=fm.Pose(
-                    position=_vec((grid.origin_xy[0], grid.origin_xy[1], 0.0)),
-                    orientation=_quat((0.0, 0.0, 0.0, 1.0)),
+                    position=vector3((grid.origin_xy[0], grid.origin_xy[1], 0.0)),
+                    orientation=quaternion((0.0, 0.0, 0.0, 1.0)),
                 ),
                 column_count=cols,
                 cell_size=fm.Vector2(x=grid.cell_m, y=grid.cell_m),
@@ -634,7 +396,7 @@ class EpisodeRecorder(ClosesOnExit):
                 ],
                 data=cells.tobytes(),
             ),
-            log_time=_ns(t),
+            log_time=log_time_ns(t),
         )
         self.counts.add(TOPIC_MAP)
         return True
@@ -647,7 +409,8 @@ class EpisodeRecorder(ClosesOnExit):
         entities = []
         for obj in objects:
             pose = fm.Pose(
-                position=_vec(obj.center_xyz), orientation=_quat(yaw_quaternion(obj.yaw_rad))
+                position=vector3(obj.center_xyz),
+                orientation=quaternion(yaw_quaternion(obj.yaw_rad)),
             )
             top = (
                 obj.center_xyz[0],
@@ -656,7 +419,7 @@ class EpisodeRecorder(ClosesOnExit):
             )
             entities.append(
                 fm.SceneEntity(
-                    timestamp=_stamp(t),
+                    timestamp=timestamp(t),
                     frame_id=frame_id,
                     id=f"object/{obj.instance}",
                     metadata=[
@@ -666,19 +429,21 @@ class EpisodeRecorder(ClosesOnExit):
                     cubes=[
                         fm.CubePrimitive(
                             pose=pose,
-                            size=_vec(obj.size_xyz),
-                            color=_color(
+                            size=vector3(obj.size_xyz),
+                            color=color(
                                 (0.2, 0.5, 0.9, 0.25 + 0.5 * min(max(obj.confidence, 0.0), 1.0))
                             ),
                         )
                     ],
                     texts=[
                         fm.TextPrimitive(
-                            pose=fm.Pose(position=_vec(top), orientation=_quat((0, 0, 0, 1))),
+                            pose=fm.Pose(
+                                position=vector3(top), orientation=quaternion((0, 0, 0, 1))
+                            ),
                             billboard=True,
                             font_size=14.0,
                             scale_invariant=True,
-                            color=_color((1.0, 1.0, 1.0, 1.0)),
+                            color=color((1.0, 1.0, 1.0, 1.0)),
                             text=f"{obj.label} ({obj.instance})",
                         )
                     ],
@@ -687,11 +452,13 @@ class EpisodeRecorder(ClosesOnExit):
         self._objects.log(
             fm.SceneUpdate(
                 deletions=[
-                    fm.SceneEntityDeletion(timestamp=_stamp(t), type=fm.SceneEntityDeletionType.All)
+                    fm.SceneEntityDeletion(
+                        timestamp=timestamp(t), type=fm.SceneEntityDeletionType.All
+                    )
                 ],
                 entities=entities,
             ),
-            log_time=_ns(t),
+            log_time=log_time_ns(t),
         )
         self.counts.add(TOPIC_OBJECTS)
 
@@ -699,8 +466,8 @@ class EpisodeRecorder(ClosesOnExit):
         """The agent's plan (replacing the previous one): waypoints as numbered spheres joined in
         tree order, backtracks as red arrows, constraint regions as outlines; also /eval/plan."""
         t = self._tick(t_s)
-        stamp = _stamp(t)
-        identity = _quat((0.0, 0.0, 0.0, 1.0))
+        stamp = timestamp(t)
+        identity = quaternion((0.0, 0.0, 0.0, 1.0))
         entities = []
         ordered = sorted(plan.waypoints, key=lambda w: w.order)
         if ordered:
@@ -712,31 +479,31 @@ class EpisodeRecorder(ClosesOnExit):
                     lines=[
                         fm.LinePrimitive(
                             type=fm.LinePrimitiveLineType.LineStrip,
-                            pose=fm.Pose(position=_vec((0, 0, 0)), orientation=identity),
+                            pose=fm.Pose(position=vector3((0, 0, 0)), orientation=identity),
                             thickness=0.05,
                             points=[fm.Point3(x=w.xy[0], y=w.xy[1], z=0.05) for w in ordered],
-                            color=_color((1.0, 0.6, 0.0, 0.8)),
+                            color=color((1.0, 0.6, 0.0, 0.8)),
                         )
                     ],
                     spheres=[
                         fm.SpherePrimitive(
                             pose=fm.Pose(
-                                position=_vec((w.xy[0], w.xy[1], 0.1)), orientation=identity
+                                position=vector3((w.xy[0], w.xy[1], 0.1)), orientation=identity
                             ),
-                            size=_vec((0.3, 0.3, 0.3)),
-                            color=_color(_STATUS_RGBA.get(w.status, _STATUS_RGBA["planned"])),
+                            size=vector3((0.3, 0.3, 0.3)),
+                            color=color(_STATUS_RGBA.get(w.status, _STATUS_RGBA["planned"])),
                         )
                         for w in ordered
                     ],
                     texts=[
                         fm.TextPrimitive(
                             pose=fm.Pose(
-                                position=_vec((w.xy[0], w.xy[1], 0.45)), orientation=identity
+                                position=vector3((w.xy[0], w.xy[1], 0.45)), orientation=identity
                             ),
                             billboard=True,
                             font_size=16.0,
                             scale_invariant=True,
-                            color=_color((1.0, 1.0, 1.0, 1.0)),
+                            color=color((1.0, 1.0, 1.0, 1.0)),
                             text=f"{w.order} {w.node}".strip(),
                         )
                         for w in ordered
@@ -757,14 +524,14 @@ class EpisodeRecorder(ClosesOnExit):
                     arrows=[
                         fm.ArrowPrimitive(
                             pose=fm.Pose(
-                                position=_vec((b.from_xy[0], b.from_xy[1], 0.15)),
-                                orientation=_quat(yaw_quaternion(math.atan2(dy, dx))),
+                                position=vector3((b.from_xy[0], b.from_xy[1], 0.15)),
+                                orientation=quaternion(yaw_quaternion(math.atan2(dy, dx))),
                             ),
                             shaft_length=length - head,
                             shaft_diameter=0.05,
                             head_length=head,
                             head_diameter=0.15,
-                            color=_color((0.9, 0.1, 0.1, 0.9)),
+                            color=color((0.9, 0.1, 0.1, 0.9)),
                         )
                     ],
                 )
@@ -781,10 +548,10 @@ class EpisodeRecorder(ClosesOnExit):
                     lines=[
                         fm.LinePrimitive(
                             type=fm.LinePrimitiveLineType.LineLoop,
-                            pose=fm.Pose(position=_vec((0, 0, 0)), orientation=identity),
+                            pose=fm.Pose(position=vector3((0, 0, 0)), orientation=identity),
                             thickness=0.03,
                             points=[fm.Point3(x=p[0], y=p[1], z=0.02) for p in region.polygon_xy],
-                            color=_color((0.3, 0.8, 0.3, 0.8)),
+                            color=color((0.3, 0.8, 0.3, 0.8)),
                         )
                     ],
                 )
@@ -796,7 +563,7 @@ class EpisodeRecorder(ClosesOnExit):
                 ],
                 entities=entities,
             ),
-            log_time=_ns(t),
+            log_time=log_time_ns(t),
         )
         self.counts.add(TOPIC_PLAN)
         self._log_json(TOPIC_EVAL_PLAN, t, {"t_s": t, **plan.to_json_dict()})
@@ -815,12 +582,12 @@ class EpisodeRecorder(ClosesOnExit):
         payload = {"event": event, **(dict(data) if data else {})}
         self._events.log(
             fm.Log(
-                timestamp=_stamp(t),
+                timestamp=timestamp(t),
                 level=_LOG_LEVELS.get(level, fm.LogLevel.Info),
                 message=json.dumps(payload, default=_json_default, sort_keys=True),
                 name="agent",
             ),
-            log_time=_ns(t),
+            log_time=log_time_ns(t),
         )
         self.counts.add(TOPIC_EVENTS)
 
@@ -862,8 +629,8 @@ class EpisodeRecorder(ClosesOnExit):
         if result is not None:
             text = json.dumps(dict(result), indent=2, sort_keys=True, default=_json_default)
             self._writer.attach(
-                log_time=_ns(self._last_t_s),
-                create_time=_ns(self._last_t_s),
+                log_time=log_time_ns(self._last_t_s),
+                create_time=log_time_ns(self._last_t_s),
                 name=RESULT_ATTACHMENT,
                 media_type="application/json",
                 data=text.encode("utf-8"),
@@ -878,7 +645,7 @@ class EpisodeRecorder(ClosesOnExit):
         if self._closed:
             raise RuntimeError(f"recording {self.path} is already closed")
         t = float(t_s)
-        _ns(t)  # validates
+        log_time_ns(t)  # validates
         self._last_t_s = max(self._last_t_s, t)
         return t
 
@@ -886,7 +653,7 @@ class EpisodeRecorder(ClosesOnExit):
         t = self._tick(t_s)
         self._json[topic].log(
             json.dumps(body, default=_json_default, allow_nan=False).encode("utf-8"),
-            log_time=_ns(t),
+            log_time=log_time_ns(t),
         )
         self.counts.add(topic)
 
@@ -920,7 +687,35 @@ def _json_default(value: Any) -> Any:
     raise TypeError(f"{type(value).__name__} is not JSON serialisable")
 
 
+# The names from recording_topics, recording_messages and foxglove_geometry are re-exported:
+# they were defined here first and replay, the agent views and tests import them from here.
 __all__ = [
+    "BASE_FRAME",
+    "CAMERA_FRAME",
+    "EPISODE_METADATA",
+    "MAP_FRAME",
+    "OCCUPANCY_FREE",
+    "OCCUPANCY_OCCUPIED",
+    "OCCUPANCY_UNKNOWN",
+    "ODOM_FRAME",
+    "RECORDING_FORMAT",
+    "RESULT_ATTACHMENT",
+    "RESULT_METADATA",
+    "SCENARIO_ATTACHMENT",
+    "TOPIC_BASE_FRAMES",
+    "TOPIC_CALIBRATION",
+    "TOPIC_COLOR",
+    "TOPIC_DEPTH",
+    "TOPIC_EVAL_COLLISION",
+    "TOPIC_EVAL_PLAN",
+    "TOPIC_EVAL_POSE",
+    "TOPIC_EVAL_STOP",
+    "TOPIC_EVENTS",
+    "TOPIC_MAP",
+    "TOPIC_OBJECTS",
+    "TOPIC_PLAN",
+    "TOPIC_POSE",
+    "TOPIC_TF",
     "Backtrack",
     "BusFrame",
     "ConstraintRegion",
@@ -930,5 +725,8 @@ __all__ = [
     "PlanWaypoint",
     "RecorderOptions",
     "depth_to_mm",
+    "matrix_quaternion",
     "occupancy_values",
+    "pose2d_matrix",
+    "yaw_quaternion",
 ]

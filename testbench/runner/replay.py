@@ -19,8 +19,10 @@ import numpy as np
 
 from gcvln.types import FloatArray, Pose2D
 from testbench.errors import BadInputError
+from testbench.runner.foxglove_geometry import pose2d_matrix
 from testbench.runner.metrics import EpisodeMetrics, GoalDistance, episode_metrics
-from testbench.runner.recorder import (
+from testbench.runner.recording_messages import PlanSnapshot
+from testbench.runner.recording_topics import (
     EPISODE_METADATA,
     RESULT_ATTACHMENT,
     SCENARIO_ATTACHMENT,
@@ -28,8 +30,6 @@ from testbench.runner.recorder import (
     TOPIC_EVAL_PLAN,
     TOPIC_EVAL_POSE,
     TOPIC_EVAL_STOP,
-    PlanSnapshot,
-    pose2d_matrix,
 )
 
 if TYPE_CHECKING:

@@ -1,0 +1,111 @@
+"""What a run.mcap holds: format and metadata names, frames, topics and the JSON topics' schemas.
+
+Topic and frame names follow design.md; the /eval/* and /base/frames topics are JSON with the
+schemas in JSON_SCHEMAS (so replay reads them back without protobuf).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+RECORDING_FORMAT = "testbench-recording/1"
+EPISODE_METADATA = "testbench.episode"
+RESULT_METADATA = "testbench.result"
+SCENARIO_ATTACHMENT = "scenario.yaml"
+RESULT_ATTACHMENT = "result.json"
+
+MAP_FRAME = "map"
+ODOM_FRAME = "odom"
+BASE_FRAME = "base_link"
+CAMERA_FRAME = "camera"  # the colour camera's optical frame (x right, y down, z forward)
+
+TOPIC_COLOR = "/camera/color"
+TOPIC_DEPTH = "/camera/depth"
+TOPIC_CALIBRATION = "/camera/calibration"
+TOPIC_TF = "/tf"
+TOPIC_POSE = "/robot/pose"
+TOPIC_MAP = "/map"
+TOPIC_OBJECTS = "/objects"
+TOPIC_PLAN = "/plan"
+TOPIC_EVENTS = "/agent/events"
+TOPIC_BASE_FRAMES = "/base/frames"
+TOPIC_EVAL_POSE = "/eval/pose"
+TOPIC_EVAL_COLLISION = "/eval/collision"
+TOPIC_EVAL_PLAN = "/eval/plan"
+TOPIC_EVAL_STOP = "/eval/stop"
+
+OCCUPANCY_UNKNOWN = -1
+OCCUPANCY_FREE = 0
+OCCUPANCY_OCCUPIED = 100
+
+NUMBER_SCHEMA = {"type": "number"}
+JSON_SCHEMAS: dict[str, tuple[str, dict[str, Any]]] = {
+    TOPIC_BASE_FRAMES: (
+        "testbench.BusFrame",
+        {
+            "type": "object",
+            "properties": {
+                "stamp_s": NUMBER_SCHEMA,
+                "direction": {"type": "string", "enum": ["tx", "rx"]},
+                "id": {"type": "integer"},
+                "data": {"type": "string", "description": "payload bytes, lower-case hex"},
+            },
+            "required": ["stamp_s", "direction", "id", "data"],
+        },
+    ),
+    TOPIC_EVAL_POSE: (
+        "testbench.PoseSample",
+        {
+            "type": "object",
+            "description": "ground-truth pose in map (x, y m; yaw_rad), odometry pose in odom",
+            "properties": {
+                "t_s": NUMBER_SCHEMA,
+                "x": NUMBER_SCHEMA,
+                "y": NUMBER_SCHEMA,
+                "yaw_rad": NUMBER_SCHEMA,
+                "odom": {"type": ["array", "null"], "items": NUMBER_SCHEMA},
+            },
+            "required": ["t_s", "x", "y", "yaw_rad"],
+        },
+    ),
+    TOPIC_EVAL_COLLISION: (
+        "testbench.Collision",
+        {
+            "type": "object",
+            "properties": {
+                "t_s": NUMBER_SCHEMA,
+                "x": NUMBER_SCHEMA,
+                "y": NUMBER_SCHEMA,
+                "other": {"type": "string"},
+            },
+            "required": ["t_s"],
+        },
+    ),
+    TOPIC_EVAL_PLAN: (
+        "testbench.PlanSnapshot",
+        {
+            "type": "object",
+            "properties": {
+                "t_s": NUMBER_SCHEMA,
+                "frame_id": {"type": "string"},
+                "waypoints": {"type": "array"},
+                "backtracks": {"type": "array"},
+                "regions": {"type": "array"},
+            },
+            "required": ["t_s", "waypoints"],
+        },
+    ),
+    TOPIC_EVAL_STOP: (
+        "testbench.Stop",
+        {
+            "type": "object",
+            "properties": {
+                "t_s": NUMBER_SCHEMA,
+                "reason": {"type": "string"},
+                "agent_stopped": {"type": "boolean"},
+                "collisions": {"type": ["integer", "null"]},
+            },
+            "required": ["t_s", "reason", "agent_stopped"],
+        },
+    ),
+}
