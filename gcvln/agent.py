@@ -285,7 +285,7 @@ class GcvlnAgent:
             self._stop("search_bound", "the final drive reached the hard limit")
             return None
         nav = self.nav.step(pose, t, self.perception.map.grid)
-        if nav.status in (NavStatus.DRIVING, NavStatus.RECOVERING):
+        if nav.status in (NavStatus.DRIVING, NavStatus.RECOVERING, NavStatus.WAITING):
             return nav.twist
         gap = math.dist((pose.x, pose.y), task.goal_xy)
         arrived = nav.status is NavStatus.REACHED or (
@@ -484,7 +484,8 @@ class GcvlnAgent:
             ref.name, constraints, candidates, self.tree.drive_point(), self.config, direction,
             ref.ordinal, self.matcher,
         )  # fmt: skip
-        frontiers = self._frontiers(origin, direction, pose)
+        travel = self.k.reference_heading_rad(node.stage, coords, self.start_yaw_rad)
+        frontiers = self._frontiers(origin, direction, pose, travel)
         added = self.tree.add_solutions(level, sols, [f.xy for f in frontiers])
         for branch, sol in zip(added, sols, strict=False):
             self._instance_of[branch.id] = sol.candidate.instance_id
@@ -497,12 +498,15 @@ class GcvlnAgent:
             frontiers=[list(f.xy) for f in frontiers],
         )
 
-    def _frontiers(self, origin: XY, direction: float | None, pose: Pose2D) -> list[Frontier]:
+    def _frontiers(
+        self, origin: XY, direction: float | None, pose: Pose2D, travel_rad: float | None = None
+    ) -> list[Frontier]:
         grid = self.perception.map.grid
         return frontier_points(
             grid, self._domain(pose, origin), origin, self.config.r_max_m, direction,
             list(self._scans),
             limit=self.config.exploration_branches,
+            travel_heading_rad=travel_rad,
         )  # fmt: skip
 
     def _domain(self, pose: Pose2D, origin: XY) -> ReachableDomain:
@@ -517,6 +521,7 @@ class GcvlnAgent:
             (pose.x, pose.y),
             self.robot.footprint_radius_m,
             self.config.waypoint_clearance_m,
+            max_travel_m=self.config.reach_travel_factor * self.config.r_max_m,
         )
 
     def _relax(self, name: str, why: str) -> None:

@@ -17,7 +17,7 @@ from scipy import ndimage
 
 from gcvln.geometry.grid import GridFrame
 from gcvln.mapping.occupancy import OccupancyGrid
-from gcvln.planning.fmm import nearest_cell, reachable_component
+from gcvln.planning.fmm import arrival_field, nearest_cell, reachable_component
 from gcvln.types import FloatArray
 
 BoolArray = npt.NDArray[np.bool_]
@@ -49,20 +49,54 @@ def reachable_domain(
     radius_m: float,
     clearance_m: float = 0.0,
     snap_m: float = 1.0,
+    max_travel_m: float | None = None,
 ) -> ReachableDomain:
     """Free or unknown cells outside the obstacles inflated by radius_m + clearance_m, connected
     to the robot's cell through cells outside the radius_m inflation (so a narrow door still
     connects; the robot's cell is snapped to the nearest passable one within snap_m).
     Connectivity uses the radius less one map cell: thin door posts seen from afar come out
-    about a cell too thick and would seal a door the robot fits through."""
+    about a cell too thick and would seal a door the robot fits through. With max_travel_m,
+    only the cells the robot reaches within that much travel (Fast Marching from its cell over
+    the connected cells) stay: a long detour puts a point out of the domain."""
     passable = ~grid.inflated(max(radius_m - grid.frame.cell_m, 0.0))
     if passable.size == 0:
         return ReachableDomain(grid.frame, passable)
     cell = nearest_cell(passable, grid.frame, robot_xy, snap_m)
     if cell is None:
         return ReachableDomain(grid.frame, np.zeros_like(passable))
-    mask = reachable_component(passable, cell) & ~grid.inflated(radius_m + clearance_m)
+    component = reachable_component(passable, cell)
+    mask = component & ~grid.inflated(radius_m + clearance_m)
+    if max_travel_m is not None and max_travel_m > 0.0:
+        mask &= travel_within(grid.frame, component, robot_xy, max_travel_m)
     return ReachableDomain(grid.frame, mask)
+
+
+def travel_within(
+    frame: GridFrame,
+    component: BoolArray,
+    start_xy: tuple[float, float],
+    max_travel_m: float,
+    coarse: int = 4,
+) -> BoolArray:
+    """Cells of `component` reached from start_xy within max_travel_m of travel through it.
+
+    Fast Marching on a grid `coarse` times coarser (a coarse cell is passable when any of its
+    cells is, so a door stays open): about 16 times cheaper, and the bound is a loose one (a
+    coarse cell's worth of slack) anyway."""
+    rows, cols = component.shape
+    pr, pc = (-rows) % coarse, (-cols) % coarse
+    padded = np.pad(component, ((0, pr), (0, pc)))
+    blocks = padded.reshape(padded.shape[0] // coarse, coarse, padded.shape[1] // coarse, coarse)
+    coarse_passable: BoolArray = np.asarray(blocks.any(axis=(1, 3)), dtype=bool)
+    cframe = GridFrame(frame.origin_xy, frame.cell_m * coarse, coarse_passable.shape)
+    cell = nearest_cell(coarse_passable, cframe, start_xy, 2.0 * cframe.cell_m)
+    if cell is None:
+        return np.zeros_like(component)
+    centre = cframe.to_xy(np.asarray(cell))
+    field = arrival_field(cframe, coarse_passable, (float(centre[0]), float(centre[1])))
+    near = field.time_m <= max_travel_m + cframe.cell_m
+    fine = np.repeat(np.repeat(near, coarse, axis=0), coarse, axis=1)[:rows, :cols]
+    return np.asarray(fine & component, dtype=bool)
 
 
 @dataclass(frozen=True)
@@ -85,11 +119,14 @@ def frontier_points(
     min_distance_m: float = 1.0,
     avoid_radius_m: float = 1.5,
     limit: int = 4,
+    travel_heading_rad: float | None = None,
 ) -> list[Frontier]:
     """Frontier cluster points within r_max_m of origin_xy, best first.
 
     Score: the cluster's size (log) plus twice the cosine between the stage's direction and the
-    direction from the origin (no direction: size alone); points nearer than min_distance_m to
+    direction from the origin (no direction: the cosine with `travel_heading_rad`, the
+    direction of travel so far, at half that weight, so exploring leads on rather than back;
+    neither: size alone); points nearer than min_distance_m to
     the origin or within avoid_radius_m of `avoid_xy` (places already explored) are skipped.
     """
     if domain.mask.size == 0:
@@ -123,12 +160,11 @@ def frontier_points(
         if any(math.hypot(px - a[0], py - a[1]) < avoid_radius_m for a in avoid_xy):
             continue
         score = math.log(count)
-        if direction_rad is not None:
-            score += (
-                2.0
-                * ((px - ox) * math.cos(direction_rad) + (py - oy) * math.sin(direction_rad))
-                / dist
-            )
+        heading, weight = (
+            (direction_rad, 2.0) if direction_rad is not None else (travel_heading_rad, 1.0)
+        )
+        if heading is not None:
+            score += weight * ((px - ox) * math.cos(heading) + (py - oy) * math.sin(heading)) / dist
         out.append(Frontier((px, py), count, score))
     out.sort(key=lambda f: (-f.score, f.xy))
     return out[:limit]

@@ -13,6 +13,7 @@ from typing import Any
 
 from gcvln.agent_views import ObjectView, occupancy_values
 from gcvln.config import AgentConfig
+from gcvln.errors import PerceptionError
 from gcvln.geometry.grid import GridFrame
 from gcvln.mapping.bev_map import BevMap, MapParams
 from gcvln.mapping.objects import ObjectInstance
@@ -44,7 +45,7 @@ class Perception:
         tic = time.perf_counter()
         try:
             detections = self.detector.detect(frame, self.prompts)
-        except (ValueError, RuntimeError) as exc:
+        except (ValueError, RuntimeError, PerceptionError) as exc:
             # A detector failure costs the objects of this frame, not the occupancy.
             log.warning("detector failed on the frame at %.2f s: %s", frame.stamp_s, exc)
             detections = []

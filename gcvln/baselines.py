@@ -108,7 +108,7 @@ class LandmarkAgent:
                 return self.nav.follower.drive(cmd, t)
             return self._choose(pose, t)
         nav = self.nav.step(pose, t, self.perception.map.grid)
-        if nav.status in (NavStatus.DRIVING, NavStatus.RECOVERING):
+        if nav.status in (NavStatus.DRIVING, NavStatus.RECOVERING, NavStatus.WAITING):
             if self._goal_is_object:
                 # Close enough to the object: stop near it.
                 goal = self.nav.goal_xy or (pose.x, pose.y)

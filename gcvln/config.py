@@ -84,6 +84,10 @@ class AgentConfig:
     waypoint_accept_m: float = 1.0
     # P1's reachable domain and frontiers keep this clearance beyond the footprint radius:
     waypoint_clearance_m: float = 0.1
+    # and are bounded along the map: only cells the robot reaches within this multiple of r_max
+    # of travel (FMM over free and unknown cells), so a point just behind a wall whose only
+    # way round is a long detour is out of P1's domain (0 = no bound, the straight r_max only).
+    reach_travel_factor: float = 1.5
     # No new 360-degree scan within this distance of an earlier scan position:
     scan_skip_m: float = 1.0
     # P1's objective as solve_waypoint/solve_node shape it (gcvln/solver/shaping.py; feasible

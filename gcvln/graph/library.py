@@ -216,10 +216,13 @@ def _type4(spec: Constraint, pts: list[XY], ref: float) -> list[Term]:
 def _type5(spec: Constraint, pts: list[XY], ref: float) -> list[Term]:
     terms: list[Term] = [DistanceTerm(pts[0], spec.distance_m, spec.distance_tolerance_m)]
     if spec.halfplane:
-        if spec.heading_offset_deg is not None or len(pts) < 2:
+        if spec.heading_offset_deg is not None or len(pts) < 2 or spec.stage >= 2:
+            # Unknown direction after stage 1: "beyond" along the direction of travel (the
+            # previous displacement's heading, which `ref` is), not from the stage's start
+            # through the object (that points sideways when the stage starts beside it).
             phi = _heading(spec, ref)
         else:
-            # Unknown stage direction: "beyond" means away from where the stage starts.
+            # Stage 1 with no direction: "beyond" means away from the start.
             phi = _angle_of(np.asarray(pts[0]) - np.asarray(pts[1]))
         terms.append(HalfPlaneTerm(pts[0], phi))
     return terms

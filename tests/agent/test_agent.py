@@ -10,7 +10,7 @@ import pytest
 from gcvln.agent import Budget, GcvlnAgent
 from gcvln.baselines import LandmarkAgent
 from gcvln.config import AgentConfig
-from gcvln.errors import InstructionError
+from gcvln.errors import InstructionError, PerceptionError
 from gcvln.types import Stop
 from tests.agent.harness import ROBOT, SegDetector, box_at, room, run
 
@@ -107,3 +107,31 @@ def test_hall_end_to_end() -> None:
     result = run_scenario(hall, agent__kind="gcvln", record=False, out_dir="/tmp/gcvln-hall-test")
     assert result.success, (result.ne, result.stop_reason)
     assert result.stop_reason == "stopped"
+
+
+class _FlakyDetector(SegDetector):
+    """Raises PerceptionError (an HTTP detector's failure) on every other frame."""
+
+    def __init__(self, labels: dict[int, str]) -> None:
+        super().__init__(labels)
+        self.calls = 0
+
+    def detect(self, frame, prompts):  # type: ignore[no-untyped-def]
+        self.calls += 1
+        if self.calls % 2 == 0:
+            raise PerceptionError("detector server answered 503")
+        return super().detect(frame, prompts)
+
+
+def test_a_failing_detector_frame_loses_its_detections_not_the_run(
+    caplog: pytest.LogCaptureFixture,
+) -> None:
+    world = [*room(8, 6), box_at(4.0, 0.0, 1.8, 0.8, 0.8, SOFA)]
+    detector = _FlakyDetector(LABELS)
+    agent = GcvlnAgent("Stop next to the sofa.", ROBOT, detector, AgentConfig(),
+                       budget=Budget(200.0, 60.0))  # fmt: skip
+    with caplog.at_level("WARNING", logger="gcvln.agent_perception"):
+        run(agent, world, max_steps=300)
+    assert detector.calls >= 4
+    assert agent.perception.map.frames_integrated == detector.calls
+    assert any("detector failed" in r.getMessage() for r in caplog.records)

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 from gcvln.config import AgentConfig
 from gcvln.ports import Agent, Detector, LabelMatcher
 from testbench.errors import BadInputError
@@ -75,30 +73,13 @@ def _perceiving_agent(
     detector: Detector,
     matcher: LabelMatcher | None,
 ) -> Agent:
-    from gcvln.agent import Budget, GcvlnAgent
-    from gcvln.baselines import LandmarkAgent
-    from gcvln.errors import GcvlnError
+    from testbench.agents.factory import perceiving_agent
 
-    if "ablation" not in scenario.agent.params:
-        config = replace(config, ablation=scenario.agent.ablation)
     matcher = matcher or label_matcher(scenario, config)
-    budget = Budget.from_limits(
-        scenario.limits.time_s, scenario.limits.distance_m, config.budget_fraction
-    )
     known_labels = getattr(detector, "class_names", None)
-    spec = robot.spec()
-    try:
-        if kind == "landmark":
-            return LandmarkAgent(
-                scenario.instruction, spec, detector, config, matcher,
-                scenario.agent.decomposer, budget,
-            )  # fmt: skip
-        return GcvlnAgent(
-            scenario.instruction, spec, detector, config, matcher, scenario.agent.decomposer,
-            budget, known_labels,
-        )  # fmt: skip
-    except GcvlnError as exc:
-        raise BadInputError(f"{scenario.name}: on the robot: {exc}") from exc
+    return perceiving_agent(
+        kind, scenario, robot, config, detector, matcher, known_labels, "on the robot"
+    )
 
 
 __all__ = ["PERCEIVING_KINDS", "build_on_robot_agent", "label_matcher", "needs_detector"]
