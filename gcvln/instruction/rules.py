@@ -514,6 +514,7 @@ class _ClauseReader:
         node = self.c.nodes[-1] if self.c.nodes else None
         if node is not None and node.end == i and node.relation is None:
             node.relation = Relation.LEFT if sign > 0 else Relation.RIGHT
+            self._side_to_coordinated(node.relation)
         elif node is not None and node.end == i:
             # An object with a stronger relation keeps it; a passage on one side ("through the
             # opening on the left") also says which way the stage goes.
@@ -522,6 +523,22 @@ class _ClauseReader:
         else:
             self._side_direction(sign)
         return j
+
+    def _side_to_coordinated(self, relation: Relation) -> None:
+        """ "the counter and the fridge on your left": the side phrase covers every object of
+        the coordination, not only the last one."""
+        nodes = self.c.nodes
+        k = len(nodes) - 1
+        while k >= 1:
+            prev, cur = nodes[k - 1], nodes[k]
+            start = cur.end - len(cur.name.split())
+            between = self.t[prev.end : max(start, prev.end)]
+            if prev.relation is not None or not any(w in ("and", "or", ",") for w in between):
+                break
+            if not all(w in ("and", "or", ",", "the", "a", "an", "both") for w in between):
+                break
+            prev.relation = relation
+            k -= 1
 
     def _relative_to_you(self, i: int) -> int:
         """ "behind you", "in front of you", "ahead of you": the previous object's side."""
