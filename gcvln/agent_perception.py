@@ -40,15 +40,29 @@ class Perception:
         self.prompts = tuple(dict.fromkeys(prompts))
         self.update_ms: list[float] = []
         self.last_frame_stamp_s: float | None = None
+        # A detector that fails now and then costs those frames' objects; one that keeps
+        # failing for longer than the sensor timeout is a fault, as a silent camera is.
+        self.detector_timeout_s = config.sensor_timeout_s
+        self._failing_since_s: float | None = None
 
     def integrate(self, frame: RgbdFrame) -> None:
         tic = time.perf_counter()
         try:
             detections = self.detector.detect(frame, self.prompts)
         except (ValueError, RuntimeError, PerceptionError) as exc:
+            if self._failing_since_s is None:
+                self._failing_since_s = frame.stamp_s
+            failing_s = frame.stamp_s - self._failing_since_s
+            if failing_s > self.detector_timeout_s:
+                raise PerceptionError(
+                    f"detector failing for {failing_s:.1f} s "
+                    f"(limit {self.detector_timeout_s:g} s): {exc}"
+                ) from exc
             # A detector failure costs the objects of this frame, not the occupancy.
             log.warning("detector failed on the frame at %.2f s: %s", frame.stamp_s, exc)
             detections = []
+        else:
+            self._failing_since_s = None
         self.map.update(frame, detections)
         self.last_frame_stamp_s = frame.stamp_s
         self.update_ms.append((time.perf_counter() - tic) * 1000.0)

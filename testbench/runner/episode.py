@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from gcvln.config import AgentConfig
+from gcvln.errors import PerceptionError
 from gcvln.ports import Agent
 from gcvln.types import Observation, PoseStamped, RgbdFrame, Stop, Twist
 from testbench.errors import RuntimeFault
@@ -180,7 +181,12 @@ def _loop(
         observation = Observation(now, pose, pending, state)
         pending = None
         tic = time.perf_counter()
-        action = agent.step(observation)
+        try:
+            action = agent.step(observation)
+        except PerceptionError as exc:  # a detector that stopped answering: a safe stop
+            trace.stop_reason, trace.fault = "fault", f"PerceptionError: {exc}"
+            log.error("perception fault: %s", exc)
+            return
         trace.planning_ms.append((time.perf_counter() - tic) * 1000.0)
         if recorder is not None:
             recorder.control(now, sim, pose, action, agent)

@@ -135,3 +135,18 @@ def test_a_failing_detector_frame_loses_its_detections_not_the_run(
     assert detector.calls >= 4
     assert agent.perception.map.frames_integrated == detector.calls
     assert any("detector failed" in r.getMessage() for r in caplog.records)
+
+
+class _DeadDetector(SegDetector):
+    """A detection server that stopped answering for good."""
+
+    def detect(self, frame, prompts):  # type: ignore[no-untyped-def]
+        raise PerceptionError("detector server answered 503")
+
+
+def test_a_detector_failing_longer_than_the_sensor_timeout_is_a_fault() -> None:
+    world = [*room(8, 6), box_at(4.0, 0.0, 1.8, 0.8, 0.8, SOFA)]
+    agent = GcvlnAgent("Stop next to the sofa.", ROBOT, _DeadDetector(LABELS),
+                       AgentConfig(sensor_timeout_s=2.0), budget=Budget(200.0, 60.0))  # fmt: skip
+    with pytest.raises(PerceptionError, match=r"failing for 2\.\d s \(limit 2 s\).*503"):
+        run(agent, world, max_steps=300)

@@ -255,23 +255,28 @@ def test_plan_names_the_detector_and_whether_it_is_used(tmp_path: Path) -> None:
     assert math.isfinite(len(plan))
 
 
-def test_server_failing_mid_run_is_a_fault_that_ends_with_zero(tmp_path: Path) -> None:
+def test_server_that_keeps_failing_is_a_fault_that_ends_with_zero(tmp_path: Path) -> None:
+    # One failed frame only costs its detections; failing for longer than the sensor
+    # timeout (1 s here) ends the run as a fault.
     opener = EmulatedOpener()
     robot = opener.robot
+    scenario = SCENARIO.replace(
+        "agent: {kind: gcvln}", "agent: {kind: gcvln, params: {sensor_timeout_s: 1.0}}"
+    )
     with detection_server(ServerState(fail_after=6)) as (url, server):
         hw = _hardware(tmp_path, url)
         hw.write_text(hw.read_text().replace("retries: 2 ", "retries: 0 "))
         try:
             code = run_on_robot(
-                _args(tmp_path, hw), stdin=io.StringIO(""), stdout=io.StringIO(),
+                _args(tmp_path, hw, scenario), stdin=io.StringIO(""), stdout=io.StringIO(),
                 stderr=io.StringIO(), opener=opener, clock=robot.clock, waiter=robot.waiter,
             )  # fmt: skip
         finally:
             opener.close()
-    assert code == 3 and len(server.requests) == 7  # the probe, 5 frames, the failed one
+    assert code == 3 and len(server.requests) > 7  # the probe, 5 good frames, then failures
     data = json.loads((tmp_path / "out" / "result.json").read_text())
-    assert data["stop_reason"] == "fault" and "PerceptionError: detection server" in data["fault"]
-    assert "HTTP 500" in data["fault"] and data["camera_frames"] == 6
+    assert data["stop_reason"] == "fault" and "detector failing for" in data["fault"]
+    assert "HTTP 500" in data["fault"] and data["camera_frames"] > 6
     assert robot.rig.driver.commanded == Twist() and robot.rig.chassis.commanded_twist == Twist()
     assert not robot.rig.driver.is_open
 
