@@ -94,3 +94,40 @@ def test_cli_exit_1_when_expectation_fails(tmp_path: Path) -> None:
     )
     assert out.returncode == 1, out.stderr
     assert json.loads((tmp_path / "result.json").read_text())["success"] is False
+
+
+@pytest.mark.slow
+def test_python_api_gives_what_the_cli_writes(tmp_path: Path) -> None:
+    import testbench
+
+    api = testbench.run(HALL, agent__kind="reference", out_dir=tmp_path / "api", record=False)
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "testbench",
+            "run",
+            str(HALL),
+            "--set",
+            "agent.kind=reference",
+            "--no-record",
+            "--out",
+            str(tmp_path / "cli"),
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert out.returncode == 0, out.stderr
+    cli = json.loads((tmp_path / "cli" / "result.json").read_text())
+    mine = api.to_json_dict()
+    for d in (mine, cli):
+        for key in (*TIMING_FIELDS, "out_dir"):
+            d.pop(key)
+    assert mine == cli
+    summary = testbench.suite(
+        [HALL], out_dir=tmp_path / "suite", overrides=["agent.kind=reference"], record=False
+    )
+    row = dict(summary.runs[0])
+    for key in (*TIMING_FIELDS, "out_dir", "expect"):
+        row.pop(key, None)
+    assert row == mine
