@@ -17,20 +17,34 @@ TOPICS = (
     "/camera/calibration",
     "/tf",
     "/robot/pose",
+    "/map",
+    "/objects",
+    "/plan",
+    "/agent/events",
 )
+SCHEMAS = {
+    "/camera/color": "foxglove.CompressedImage",
+    "/camera/depth": "foxglove.RawImage",
+    "/camera/calibration": "foxglove.CameraCalibration",
+    "/map": "foxglove.Grid",
+    "/objects": "foxglove.SceneUpdate",
+    "/plan": "foxglove.SceneUpdate",
+    "/agent/events": "foxglove.Log",
+}
 
 
 @pytest.mark.slow
 def test_hall_run_replays_to_the_same_metrics(tmp_path: Path) -> None:
     out_dir = tmp_path / "run"
-    result = run(HALL, goal__radius=1.5, agent__kind="reference", out_dir=out_dir)
+    result = run(HALL, goal__radius=1.5, out_dir=out_dir)  # the flagship's own GC-VLN agent
     path = out_dir / "run.mcap"
     assert (out_dir / "topdown.png").stat().st_size > 10_000
     recording = read_recording(path)
     assert recording.message_counts["/camera/color"] > 50  # 5 Hz over the drive
     for topic in TOPICS:
         assert recording.message_counts.get(topic, 0) > 0, topic
-    assert recording.schema_names["/camera/color"] == "foxglove.CompressedImage"
+    for topic, schema in SCHEMAS.items():
+        assert recording.schema_names[topic] == schema, topic
     out = replay(path, tmp_path / "replay")
     recorded = result.to_json_dict()
     for key in METRICS:
