@@ -480,11 +480,12 @@ class GcvlnAgent:
         # The search range is measured from where the robot stands (as solve_node does for
         # `testbench plan`): after exploring toward it, an object beyond r_max of the stage's
         # start is in range; the search constraints themselves stay bound to the stage's start.
+        travel = self.k.reference_heading_rad(node.stage, coords, self.start_yaw_rad)
         sols = solve_object(
             ref.name, constraints, candidates, self.tree.drive_point(), self.config, direction,
-            ref.ordinal, self.matcher,
+            ref.ordinal, self.matcher, travel_rad=travel,
+            count_from_xy=self.k.reference_segment_start(node.stage, coords),
         )  # fmt: skip
-        travel = self.k.reference_heading_rad(node.stage, coords, self.start_yaw_rad)
         frontiers = self._frontiers(origin, direction, pose, travel)
         added = self.tree.add_solutions(level, sols, [f.xy for f in frontiers])
         for branch, sol in zip(added, sols, strict=False):

@@ -118,6 +118,19 @@ class GraphConstraint:
                 heading = math.atan2(dy, dx)
         return heading
 
+    def reference_segment_start(self, t: int, coords: Mapping[str, XY]) -> XY | None:
+        """Where the travel that sets stage t's "front" began: w_{s-1} of the latest nonzero
+        displacement w_{s-1} -> w_s before stage t (as reference_heading_rad walks them),
+        w0 when none has moved yet; None when w0 is not solved."""
+        start = coords.get(waypoint_name(0))
+        for s in range(2, t + 1):
+            a, b = coords.get(waypoint_name(s - 2)), coords.get(waypoint_name(s - 1))
+            if a is None or b is None:
+                break
+            if math.hypot(b[0] - a[0], b[1] - a[1]) > _MIN_DISPLACEMENT_M:
+                start = a
+        return start
+
     def stage_direction_rad(
         self, t: int, coords: Mapping[str, XY], start_yaw_rad: float
     ) -> float | None:

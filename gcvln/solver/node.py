@@ -74,6 +74,8 @@ def solve_node(
                 direction_rad=k.stage_direction_rad(node.stage, coords, start_yaw_rad),
                 ordinal=ref.ordinal,
                 matcher=matcher,
+                travel_rad=k.reference_heading_rad(node.stage, coords, start_yaw_rad),
+                count_from_xy=k.reference_segment_start(node.stage, coords),
             )
         )
     return NodeSolve(name, bound, found, (float(robot_xy[0]), float(robot_xy[1])))

@@ -3,10 +3,14 @@
 No objective (paper): candidates are filtered by label, by distance from the stage's start
 (r_max, as waypoints) and by min(c) >= 0 for every constraint from the node's parents, then
 ordered by constraint score (sum of sum(c)), agreement with the stage's direction (what ranks
-the type 4 searches of near/pass/weave objects), detection confidence and sightings.
-An ordinal ("the second door") sorts the node's candidates (label and range, before the
-constraints) by signed distance along the stage's direction and puts the n-th first, if it
-satisfies the constraints; with fewer than n candidates the n-th is not seen yet: no solution.
+the type 4 searches of near/pass/weave objects; the direction of travel when the stage's is
+unknown), detection confidence and sightings.
+An ordinal ("the second door") sorts the node's candidates (label, before the constraints) by
+signed distance along the direction of travel and puts the n-th first, if it satisfies the
+constraints; with fewer than n candidates the n-th is not seen yet: no solution. Given the
+travel heading and where that travel began, only candidates ahead of that start count, and
+when the stage turns to a side ("the second door on your right") only those on that side:
+counting runs along the corridor walked, not across it.
 """
 
 from __future__ import annotations
@@ -85,12 +89,17 @@ def solve_object(
     direction_rad: float | None = None,
     ordinal: int | None = None,
     matcher: LabelMatch | Any = None,
+    travel_rad: float | None = None,
+    count_from_xy: XY | None = None,
 ) -> list[ObjectSolution]:
     """Up to config.max_solutions object solutions, best first; [] when none qualifies.
 
     name: the node's object name ("door"); origin_xy: the stage's start (the search parent);
     direction_rad: the stage's direction, None when unknown; matcher: a LabelMatcher, a
-    callable, or None for exact (case- and space-insensitive) label equality.
+    callable, or None for exact (case- and space-insensitive) label equality; travel_rad: the
+    direction of travel into the stage (its "front"), None to count ordinals along
+    direction_rad as before; count_from_xy: where that travel began (ordinals count only
+    candidates ahead of it), None for no such bound.
     """
     match = _as_match(matcher)
     pool = [c for c in candidates if match(name, c.label)]
@@ -104,8 +113,9 @@ def solve_object(
     for c in constraints:
         ok &= c.min(xy) >= 0.0
         score += c.sum(xy)
-    if direction_rad is not None:
-        along = offset[:, 0] * math.cos(direction_rad) + offset[:, 1] * math.sin(direction_rad)
+    facing = direction_rad if direction_rad is not None else travel_rad
+    if facing is not None:
+        along = offset[:, 0] * math.cos(facing) + offset[:, 1] * math.sin(facing)
         alignment = along / np.maximum(np.hypot(offset[:, 0], offset[:, 1]), 1e-9)
     else:
         along = np.hypot(offset[:, 0], offset[:, 1])
@@ -116,13 +126,48 @@ def solve_object(
         key=lambda i: (-score[i], -alignment[i], -pool[i].confidence, -pool[i].sightings),
     )
     if ordinal is not None:
-        in_range = np.flatnonzero(np.hypot(offset[:, 0], offset[:, 1]) <= config.r_max_m)
-        if len(in_range) < ordinal:
-            log.info("%s: ordinal %d asked, %d candidates seen", name, ordinal, len(in_range))
+        counted, key = _ordinal_pool(
+            xy, offset, config, along, direction_rad, travel_rad, count_from_xy
+        )
+        if len(counted) < ordinal:
+            log.info("%s: ordinal %d asked, %d candidates seen", name, ordinal, len(counted))
             return []
-        nth = int(sorted(in_range.tolist(), key=lambda i: along[i])[ordinal - 1])
+        nth = int(sorted(counted.tolist(), key=lambda i: key[i])[ordinal - 1])
         ranked = ([nth] if ok[nth] else []) + [i for i in ranked if i != nth]
     return [
         ObjectSolution(pool[i], float(score[i]), float(alignment[i]))
         for i in ranked[: config.max_solutions]
     ]
+
+
+# The stage's turn relative to travel beyond which an ordinal counts one side only: "on your
+# right" is about 90 degrees off the travel; a slight turn (45 degrees) still names a side.
+_SIDE_SINE = 0.5
+
+
+def _ordinal_pool(
+    xy: np.ndarray,
+    offset: np.ndarray,
+    config: AgentConfig,
+    along: np.ndarray,
+    direction_rad: float | None,
+    travel_rad: float | None,
+    count_from_xy: XY | None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The indices an ordinal counts and the key they are counted by (ascending)."""
+    if travel_rad is None:
+        in_range = np.hypot(offset[:, 0], offset[:, 1]) <= config.r_max_m
+        return np.flatnonzero(in_range), along
+    fx, fy = count_from_xy if count_from_xy is not None else (0.0, 0.0)
+    rel = xy - np.asarray([fx, fy]) if count_from_xy is not None else offset
+    cos_t, sin_t = math.cos(travel_rad), math.sin(travel_rad)
+    key = rel[:, 0] * cos_t + rel[:, 1] * sin_t
+    lateral = -rel[:, 0] * sin_t + rel[:, 1] * cos_t  # left of the travel line is positive
+    keep = key > 0.0 if count_from_xy is not None else np.ones(len(xy), dtype=bool)
+    if direction_rad is not None:
+        side = math.sin(direction_rad - travel_rad)
+        if side >= _SIDE_SINE:
+            keep &= lateral > 0.0
+        elif side <= -_SIDE_SINE:
+            keep &= lateral < 0.0
+    return np.flatnonzero(keep), key
