@@ -102,6 +102,21 @@ class AgentConfig:
     # X's visible centre, where a one-camera map puts it; the paper's generic d is 1.5 m (set
     # 1.5 for the paper's value; the library's SR with each: docs in the commit that set it).
     near_distance_m: float = 1.0
+    # Near and pass objects measure type 5's distance from the object's outline (its footprint
+    # rectangle on the map) rather than its centre (project choice: "the foot of the bed" or
+    # "by the stairs" is about the edge one stands at; False: the paper's centre distance),
+    # with this d for "near" (the edge is closer than the centre; pass keeps distance_m).
+    near_from_outline: bool = False
+    near_outline_distance_m: float = 0.75
+    # The last waypoint prefers open space: its objective gains this much per metre of
+    # clearance from known obstacles, up to open_space_cap_m (project choice: one stops where
+    # a person would stand, in front of the bookshelf rather than wedged beside it; 0: off).
+    final_open_space_per_m: float = 0.3
+    # A waypoint found out of reach on the way (the map now shows a wall where it knew nothing)
+    # is solved again once on the updated map before the tree backtracks to its siblings,
+    # which were solved on the same stale map (project choice; False: backtrack at once).
+    resolve_unreachable: bool = True
+    open_space_cap_m: float = 0.75
     # "Into the kitchen" (a room node with relation through): type 5 around the room's centre
     # (project choice: arrive in the room) instead of method.md's type 3 beyond it (False).
     room_through_as_near: bool = True

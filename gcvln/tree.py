@@ -17,7 +17,7 @@ from __future__ import annotations
 import enum
 import logging
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -59,6 +59,7 @@ class TreeNode:
     score: float
     is_waypoint: bool
     rank: int = 0
+    outline: Any = None  # an object solution's footprint (gcvln.graph.terms.Outline), if any
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -198,6 +199,29 @@ class NavigationTree:
         """Graph node name -> solved (x, y) along the path to `node` (explorations skipped)."""
         return {n.node: n.xy for n in self.path(node) if n.kind is not BranchKind.EXPLORATION}
 
+    def path_outlines(self, node: TreeNode | None = None) -> dict[str, Any]:
+        """Graph node name -> outline of the object solutions along the path that have one."""
+        return {
+            n.node: n.outline
+            for n in self.path(node)
+            if n.outline is not None and n.kind is not BranchKind.EXPLORATION
+        }
+
+    def move_current(self, xy: XY, reason: str) -> None:
+        """Re-place the current waypoint branch at `xy` (its solution re-solved on a map that
+        now shows the first one out of reach); later levels are solved from the new point."""
+        node = self.current
+        if not node.is_waypoint or node.kind is not BranchKind.SOLUTION:
+            raise GcvlnError(f"only a waypoint solution can be moved, not {node.node}")
+        if node.id in self._solved:
+            raise GcvlnError(f"{node.node} was already solved on from; it cannot move now")
+        moved = replace(node, xy=(float(xy[0]), float(xy[1])))
+        self._nodes[node.id] = moved
+        self.current = moved
+        self._record(
+            "moved", node.level, node.node, node.id, reason=reason, xy=[round(v, 4) for v in xy]
+        )
+
     def _next_index(self, node: TreeNode) -> int:
         # An exploration branch solves the same graph node again from its frontier point.
         return node.level if node.kind is BranchKind.EXPLORATION else node.level + 1
@@ -249,7 +273,15 @@ class NavigationTree:
         added: list[TreeNode] = []
         for rank, sol in enumerate(items):
             added.append(
-                self._attach(level, name, _xy_of(sol), BranchKind.SOLUTION, _score_of(sol), rank)
+                self._attach(
+                    level,
+                    name,
+                    _xy_of(sol),
+                    BranchKind.SOLUTION,
+                    _score_of(sol),
+                    rank,
+                    getattr(sol, "outline", None),
+                )
             )
         for rank, frontier in enumerate(list(frontiers)[:allowed]):
             added.append(
@@ -309,7 +341,14 @@ class NavigationTree:
 
     # -- internals ---------------------------------------------------------------------
     def _attach(
-        self, level: int, name: str, xy: XY, kind: BranchKind, score: float, rank: int
+        self,
+        level: int,
+        name: str,
+        xy: XY,
+        kind: BranchKind,
+        score: float,
+        rank: int,
+        outline: Any = None,
     ) -> TreeNode:
         node = TreeNode(
             len(self._nodes),
@@ -321,6 +360,7 @@ class NavigationTree:
             score,
             self.is_waypoint(name),
             rank,
+            outline,
         )
         self._nodes[node.id] = node
         self._children[node.id] = []

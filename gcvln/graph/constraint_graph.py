@@ -19,6 +19,7 @@ from gcvln.config import Ablation, AgentConfig
 from gcvln.errors import GcvlnError
 from gcvln.graph.library import XY, BoundConstraint, Constraint, ConstraintType, EdgeRole
 from gcvln.graph.relations import rule_for
+from gcvln.graph.terms import Outline
 from gcvln.instruction.graph import InstructionGraph, ObjectRef, Relation, Stage
 
 # A displacement shorter than this (m) has no usable heading; the previous one is kept.
@@ -141,13 +142,18 @@ class GraphConstraint:
         return self.reference_heading_rad(t, coords, start_yaw_rad) + math.radians(offset)
 
     def bind(
-        self, name: str, coords: Mapping[str, XY], start_yaw_rad: float
+        self,
+        name: str,
+        coords: Mapping[str, XY],
+        start_yaw_rad: float,
+        outlines: Mapping[str, Outline] | None = None,
     ) -> tuple[BoundConstraint, ...]:
-        """Every constraint on node `name` with numbers, from its solved parents' coordinates."""
+        """Every constraint on node `name` with numbers, from its solved parents' coordinates
+        (and the outlines of object parents that have one)."""
         out = []
         for c in self.constraints_on(name):
             ref = self.reference_heading_rad(c.stage, coords, start_yaw_rad)
-            out.append(c.bind(coords, ref))
+            out.append(c.bind(coords, ref, outlines))
         return tuple(out)
 
     def to_json(self) -> dict[str, Any]:
@@ -285,6 +291,12 @@ def _target_constraint(
         # walls) is no passage to continue through; type 3 beyond it lands behind the far wall.
         ctype = ConstraintType.DISTANCE
     parents = (w_prev, name) if ctype is ConstraintType.THROUGH else (name, w_prev)
+    outline = (
+        config.near_from_outline
+        and ctype is ConstraintType.DISTANCE
+        and not ref.room
+        and ref.relation in (Relation.NEAR, Relation.PASS)
+    )
     return Constraint(
         ctype,
         w,
@@ -295,10 +307,17 @@ def _target_constraint(
         heading_offset_deg=stage.heading_offset_deg,
         angle_tolerance_deg=config.angle_tolerance_deg,
         # "stop next to X": near objects take their own d (config.near_distance_m; paper 1.5 m).
-        distance_m=config.near_distance_m if ref.relation is Relation.NEAR else config.distance_m,
+        distance_m=_target_distance_m(ref, outline, config),
         distance_tolerance_m=config.distance_tolerance_m,
         halfplane=rule.halfplane,
+        from_outline=outline,
     )
+
+
+def _target_distance_m(ref: ObjectRef, from_outline: bool, config: AgentConfig) -> float:
+    if ref.relation is not Relation.NEAR:
+        return config.distance_m
+    return config.near_outline_distance_m if from_outline else config.near_distance_m
 
 
 def _ablate(c: Constraint, ablation: Ablation) -> Constraint:

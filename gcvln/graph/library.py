@@ -24,6 +24,7 @@ from gcvln.graph.terms import (
     Box,
     DistanceTerm,
     HalfPlaneTerm,
+    Outline,
     Term,
     UpperDistanceTerm,
 )
@@ -78,6 +79,8 @@ class Constraint:
     and the pass half-plane); None when the type takes phi from geometry (3, 6) or has none.
     distance_m: the distance baseline d; for type 6 the extra beyond the farther object
     (project choice, method.md), since d there follows from the objects' positions.
+    from_outline: type 5 measures its distance from the object's outline when one is given to
+    `bind` (project choice for near and pass), else from its centre.
     """
 
     ctype: ConstraintType
@@ -93,6 +96,7 @@ class Constraint:
     halfplane: bool = False
     relaxed: bool = False
     replaced_from: ConstraintType | None = None
+    from_outline: bool = False
 
     @property
     def edges(self) -> tuple[tuple[str, str], ...]:
@@ -107,15 +111,22 @@ class Constraint:
         """The same edge(s) under another type (the ablations' replacement by type 4)."""
         return replace(self, ctype=ctype, replaced_from=self.replaced_from or self.ctype)
 
-    def bind(self, coords: Mapping[str, XY], reference_heading_rad: float) -> BoundConstraint:
-        """Numeric terms once every parent's (x, y) is in `coords` (map frame, metres)."""
+    def bind(
+        self,
+        coords: Mapping[str, XY],
+        reference_heading_rad: float,
+        outlines: Mapping[str, Outline] | None = None,
+    ) -> BoundConstraint:
+        """Numeric terms once every parent's (x, y) is in `coords` (map frame, metres);
+        `outlines`: the footprints of object parents that have one."""
         missing = [p for p in self.parents if p not in coords]
         if missing:
             raise GcvlnError(
                 f"constraint on {self.child}: parents {', '.join(missing)} are not solved yet"
             )
         points = [(float(coords[p][0]), float(coords[p][1])) for p in self.parents]
-        terms = TYPE_BUILDERS[self.ctype](self, points, reference_heading_rad)
+        shapes = [(outlines or {}).get(p) if self.from_outline else None for p in self.parents]
+        terms = TYPE_BUILDERS[self.ctype](self, points, reference_heading_rad, shapes)
         if self.relaxed:
             terms = _relax(terms)
         return BoundConstraint(self, tuple(terms))
@@ -178,6 +189,10 @@ def intersect_boxes(a: Box, b: Box) -> Box:
     return (max(a[0], b[0]), min(a[1], b[1]), max(a[2], b[2]), min(a[3], b[3]))
 
 
+Shapes = list[Outline | None]
+"""Per parent of a constraint: its outline, or None (a point)."""
+
+
 def _heading(spec: Constraint, reference_heading_rad: float) -> float:
     offset = spec.heading_offset_deg or 0.0
     return reference_heading_rad + math.radians(offset)
@@ -188,18 +203,18 @@ def _angle_of(vec: npt.ArrayLike) -> float:
     return math.atan2(y, x)
 
 
-def _type1(spec: Constraint, pts: list[XY], ref: float) -> list[Term]:
+def _type1(spec: Constraint, pts: list[XY], ref: float, _: Shapes) -> list[Term]:
     return [AngleTerm(pts[0], _heading(spec, ref), math.radians(spec.angle_tolerance_deg))]
 
 
-def _type2(spec: Constraint, pts: list[XY], ref: float) -> list[Term]:
+def _type2(spec: Constraint, pts: list[XY], ref: float, _: Shapes) -> list[Term]:
     return [
         AngleTerm(pts[0], _heading(spec, ref), math.radians(spec.angle_tolerance_deg)),
         DistanceTerm(pts[0], spec.distance_m, spec.distance_tolerance_m),
     ]
 
 
-def _type3(spec: Constraint, pts: list[XY], ref: float) -> list[Term]:
+def _type3(spec: Constraint, pts: list[XY], ref: float, _: Shapes) -> list[Term]:
     u1, u2 = np.asarray(pts[0]), np.asarray(pts[1])
     # phi from u1 to u2: continue through the object; degenerate (u1 on u2): stage heading.
     phi = _angle_of(u2 - u1) if np.hypot(*(u2 - u1)) > 1e-9 else _heading(spec, ref)
@@ -209,12 +224,15 @@ def _type3(spec: Constraint, pts: list[XY], ref: float) -> list[Term]:
     ]
 
 
-def _type4(spec: Constraint, pts: list[XY], ref: float) -> list[Term]:
+def _type4(spec: Constraint, pts: list[XY], ref: float, _: Shapes) -> list[Term]:
     return []
 
 
-def _type5(spec: Constraint, pts: list[XY], ref: float) -> list[Term]:
-    terms: list[Term] = [DistanceTerm(pts[0], spec.distance_m, spec.distance_tolerance_m)]
+def _type5(spec: Constraint, pts: list[XY], ref: float, shapes: Shapes) -> list[Term]:
+    outline = shapes[0] if shapes else None
+    terms: list[Term] = [
+        DistanceTerm(pts[0], spec.distance_m, spec.distance_tolerance_m, outline=outline)
+    ]
     if spec.halfplane:
         if spec.heading_offset_deg is not None or len(pts) < 2 or spec.stage >= 2:
             # Unknown direction after stage 1: "beyond" along the direction of travel (the
@@ -228,7 +246,7 @@ def _type5(spec: Constraint, pts: list[XY], ref: float) -> list[Term]:
     return terms
 
 
-def _type6(spec: Constraint, pts: list[XY], ref: float) -> list[Term]:
+def _type6(spec: Constraint, pts: list[XY], ref: float, _: Shapes) -> list[Term]:
     u1, u2, u3 = (np.asarray(p) for p in pts[:3])
     a, b = u2 - u1, u3 - u1
     na, nb = float(np.hypot(*a)), float(np.hypot(*b))
@@ -244,7 +262,7 @@ def _type6(spec: Constraint, pts: list[XY], ref: float) -> list[Term]:
     return [AngleTerm(pts[0], phi, dphi), DistanceTerm(pts[0], d, spec.distance_tolerance_m)]
 
 
-TypeBuilder = Callable[[Constraint, list[XY], float], list[Term]]
+TypeBuilder = Callable[[Constraint, list[XY], float, "Shapes"], list[Term]]
 
 TYPE_BUILDERS: dict[ConstraintType, TypeBuilder] = {
     ConstraintType.ANGLE: _type1,

@@ -18,6 +18,7 @@ from typing import Protocol
 import numpy as np
 import numpy.typing as npt
 
+from gcvln.geometry.outline import Outline
 from gcvln.types import FloatArray
 
 Box = tuple[float, float, float, float]
@@ -90,35 +91,46 @@ class AngleTerm:
 
 @dataclass(frozen=True)
 class DistanceTerm:
-    """c^d(v|u) = dd^2 - (r - d)^2 (paper): satisfied on the annulus d - dd <= r <= d + dd."""
+    """c^d(v|u) = dd^2 - (r - d)^2 (paper): satisfied on the annulus d - dd <= r <= d + dd.
+
+    r = |v - u|; with an `outline` (project choice for "near", docs/method-notes.md) r is the
+    distance from v to the object's outline instead, so d is measured from its edge.
+    """
 
     centre: tuple[float, float]
     d_m: float
     dd_m: float
     kind: str = "distance"
+    outline: Outline | None = None
+
+    def _radius(self, points: npt.ArrayLike) -> FloatArray:
+        if self.outline is not None:
+            return self.outline.distance(points)
+        dx, dy = _offsets(points, self.centre)
+        return np.asarray(np.hypot(dx, dy), dtype=float)
 
     def evaluate(self, points: npt.ArrayLike) -> FloatArray:
-        dx, dy = _offsets(points, self.centre)
-        r = np.hypot(dx, dy)
+        r = self._radius(points)
         return np.asarray(self.dd_m**2 - (r - self.d_m) ** 2, dtype=float)
 
     def gradient(self, point: npt.ArrayLike) -> FloatArray:
-        dx, dy = _offsets(point, self.centre)
-        r = float(np.hypot(dx[0], dy[0]))
+        p = np.asarray(point, dtype=float).reshape(2)
+        base = self.outline.nearest(p) if self.outline is not None else np.asarray(self.centre)
+        d = p - base
+        r = float(np.hypot(*d))
         if r <= _EPS_M:
             return np.zeros(2)
-        unit = np.array([dx[0], dy[0]]) / r
-        return np.asarray(-2.0 * (r - self.d_m) * unit, dtype=float)
+        return np.asarray(-2.0 * (r - self.d_m) * d / r, dtype=float)
 
     def bounds(self) -> Box | None:
-        reach = self.d_m + self.dd_m
-        cx, cy = self.centre
+        reach = self.d_m + self.dd_m + (self.outline.radius_m if self.outline else 0.0)
+        cx, cy = self.outline.centre if self.outline is not None else self.centre
         return (cx - reach, cx + reach, cy - reach, cy + reach)
 
     def slack(self, points: npt.ArrayLike, radius_m: float) -> FloatArray:
-        # r moves by at most radius_m, so (r - d)^2 shrinks by at most 2|r - d| h + h^2.
-        dx, dy = _offsets(points, self.centre)
-        gap = np.abs(np.hypot(dx, dy) - self.d_m)
+        # r (a distance to a point or a convex set) moves by at most radius_m, so (r - d)^2
+        # shrinks by at most 2|r - d| h + h^2.
+        gap = np.abs(self._radius(points) - self.d_m)
         return np.asarray(2.0 * gap * radius_m + radius_m**2, dtype=float)
 
 

@@ -9,6 +9,7 @@ from gcvln.errors import ConfigError
 from gcvln.graph.library import XY, BoundConstraint
 from gcvln.solver.node import NodeSolve, direction_frontiers, solve_node
 from gcvln.solver.objects import LabelMatch, ObjectCandidate, ObjectSolution, solve_object
+from gcvln.solver.open_space import ClearanceField, OpenSpaceTerm
 from gcvln.solver.problem import Reachable, WaypointProblem, WaypointSolution, WaypointSolver
 from gcvln.solver.raster import RandomFeasibleSolver, RasterSolver
 from gcvln.solver.shaping import shape_objective
@@ -52,20 +53,24 @@ def solve_waypoint(
     reachable: Reachable | None = None,
     solver: WaypointSolver | None = None,
     rng_seed: int | None = None,
+    clearance: ClearanceField | None = None,
 ) -> list[WaypointSolution]:
     """Up to config.max_solutions solutions of P1, best first; [] when infeasible. The objective
-    is shaped as config says (gcvln.solver.shaping), measured from origin_xy."""
-    shaped = shape_objective(constraints, origin_xy, config)
+    is shaped as config says (gcvln.solver.shaping), measured from origin_xy; with a clearance
+    field, open space counts (the last waypoint)."""
+    shaped = shape_objective(constraints, origin_xy, config, clearance)
     problem = waypoint_problem(shaped, origin_xy, config, reachable, rng_seed)
     return (solver or make_waypoint_solver(config)).solve(problem)
 
 
 __all__ = [
     "SOLVERS",
+    "ClearanceField",
     "LabelMatch",
     "NodeSolve",
     "ObjectCandidate",
     "ObjectSolution",
+    "OpenSpaceTerm",
     "RandomFeasibleSolver",
     "RasterSolver",
     "Reachable",

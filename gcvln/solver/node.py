@@ -10,14 +10,16 @@ Map frame, metres; headings in radians.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 from gcvln.config import AgentConfig
 from gcvln.graph.constraint_graph import GraphConstraint, NodeKind
 from gcvln.graph.library import XY, BoundConstraint, Constraint, ConstraintType, EdgeRole
+from gcvln.graph.terms import Outline
 from gcvln.solver.objects import ObjectCandidate, ObjectSolution, solve_object
+from gcvln.solver.open_space import ClearanceField
 from gcvln.solver.problem import Reachable, WaypointProblem, WaypointSolution, WaypointSolver
 from gcvln.solver.raster import RasterSolver
 from gcvln.solver.shaping import shape_objective
@@ -46,6 +48,8 @@ def solve_node(
     rooms: Sequence[ObjectCandidate] = (),
     matcher: Any = None,
     rng_seed: int | None = None,
+    outlines: Mapping[str, Outline] | None = None,
+    clearance: ClearanceField | None = None,
 ) -> NodeSolve:
     """Solve node `name` of K from the solved `coords` of its path (tree.path_coords()).
 
@@ -53,12 +57,14 @@ def solve_node(
     the objective's shorter-drive tie-break (config.objective_shaping) are measured from it.
     objects/rooms: the candidates on the caller's map (rooms for nodes with ObjectRef.room).
     matcher: LabelMatcher, callable or None (exact labels).
+    outlines: the footprints of solved object nodes (tree.path_outlines()); clearance: the map's
+    clearance field, given for the last waypoint so that open space counts.
     """
     node = k.node(name)
-    bound = k.bind(name, coords, start_yaw_rad)
+    bound = k.bind(name, coords, start_yaw_rad, outlines)
     found: tuple[WaypointSolution | ObjectSolution, ...]
     if node.kind is NodeKind.WAYPOINT:
-        shaped = shape_objective(bound, robot_xy, config)
+        shaped = shape_objective(bound, robot_xy, config, clearance)
         problem = WaypointProblem.from_config(shaped, robot_xy, config, reachable, rng_seed)
         found = tuple(solver.solve(problem))
     else:

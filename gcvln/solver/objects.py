@@ -25,6 +25,7 @@ import numpy as np
 
 from gcvln.config import AgentConfig
 from gcvln.graph.library import XY, BoundConstraint
+from gcvln.graph.terms import Outline
 
 log = logging.getLogger(__name__)
 
@@ -34,13 +35,15 @@ LabelMatch = Callable[[str, str], bool]
 
 @dataclass(frozen=True)
 class ObjectCandidate:
-    """An object instance on the caller's map: centroid (map frame, m), label, confidence."""
+    """An object instance on the caller's map: centroid (map frame, m), label, confidence,
+    and its footprint rectangle when the map knows it."""
 
     xy: XY
     label: str
     confidence: float = 1.0
     sightings: int = 1
     instance_id: str | int | None = None
+    outline: Outline | None = None
 
 
 @dataclass(frozen=True)
@@ -54,6 +57,10 @@ class ObjectSolution:
     @property
     def xy(self) -> XY:
         return self.candidate.xy
+
+    @property
+    def outline(self) -> Outline | None:
+        return self.candidate.outline
 
     def to_json(self) -> dict[str, Any]:
         c = self.candidate

@@ -7,7 +7,10 @@ P1 maximises the sum of every term. Two terms of the library behave badly in tha
   positive part counts less in the objective (0: not at all), its sign is kept, so the
   feasible set (min(c) >= 0) is exactly the paper's;
 - a flat objective (type 5 alone, whose maximum is a whole ring) leaves ties to the lattice
-  order; `tie_break_per_m` adds a small term that prefers the shorter drive from the parent.
+  order; `tie_break_per_m` adds a small term that prefers the shorter drive from the parent;
+- given a clearance field (the caller passes one for the last waypoint), a term that prefers
+  open space, `final_open_space_per_m` per metre of clearance up to `open_space_cap_m`: the
+  stop in front of a bookshelf rather than wedged beside it (gcvln.solver.open_space).
 Both are terms of the graph library's Term protocol (map frame, metres). Every P1 solved through
 `solve_waypoint` or `solve_node` is shaped so (the agent and `testbench plan` alike); the config
 switch `objective_shaping = False` solves the paper's plain objective.
@@ -24,6 +27,7 @@ import numpy.typing as npt
 from gcvln.config import AgentConfig
 from gcvln.graph.library import BoundConstraint, EdgeRole
 from gcvln.graph.terms import AngleTerm, Box, Term
+from gcvln.solver.open_space import ClearanceField, OpenSpaceTerm
 from gcvln.types import FloatArray
 
 
@@ -86,10 +90,14 @@ class ShorterDriveTerm:
 
 
 def shape_objective(
-    constraints: Sequence[BoundConstraint], origin_xy: tuple[float, float], config: AgentConfig
+    constraints: Sequence[BoundConstraint],
+    origin_xy: tuple[float, float],
+    config: AgentConfig,
+    clearance: ClearanceField | None = None,
 ) -> tuple[BoundConstraint, ...]:
     """The constraints of one waypoint with the objective shaped as the module says; unchanged
-    when config.objective_shaping is off. origin_xy: where the drive starts (map frame)."""
+    when config.objective_shaping is off. origin_xy: where the drive starts (map frame);
+    clearance: the map's clearance field when open space should count (the last waypoint)."""
     if not config.objective_shaping:
         return tuple(constraints)
     objects_constrain = any(c.spec.role is EdgeRole.OBJECT and c.terms for c in constraints)
@@ -103,6 +111,10 @@ def shape_objective(
         if config.tie_break_per_m > 0.0 and terms and not tie_done:
             reach = config.r_max_m + 1.0  # positive on the whole r_max disc
             terms.append(ShorterDriveTerm(origin_xy, reach, config.tie_break_per_m))
+            if clearance is not None and config.final_open_space_per_m > 0.0:
+                terms.append(
+                    OpenSpaceTerm(clearance, config.final_open_space_per_m, config.open_space_cap_m)
+                )
             tie_done = True
         out.append(BoundConstraint(c.spec, tuple(terms)))
     return tuple(out)

@@ -23,6 +23,7 @@ import numpy as np
 from scipy import ndimage
 
 from gcvln.config import AgentConfig
+from gcvln.geometry.outline import Outline
 from gcvln.graph import (
     BoundConstraint,
     ConstraintType,
@@ -34,7 +35,13 @@ from gcvln.graph import (
 from gcvln.instruction.graph import InstructionGraph
 from gcvln.perception import make_label_matcher
 from gcvln.ports import LabelMatcher
-from gcvln.solver import ObjectCandidate, direction_frontiers, make_waypoint_solver, solve_node
+from gcvln.solver import (
+    ClearanceField,
+    ObjectCandidate,
+    direction_frontiers,
+    make_waypoint_solver,
+    solve_node,
+)
 from gcvln.tree import BranchKind, Done, NavigationTree
 from testbench.errors import BadInputError
 from testbench.scenario import Scenario
@@ -105,7 +112,17 @@ class PlanResult:
 
 def object_candidates(layout: Layout) -> list[ObjectCandidate]:
     """Every object a detector could see (door frames included), with its true label."""
-    return [ObjectCandidate(o.centre_xy, o.label, 1.0, 1, o.name) for o in layout.all_objects]
+    return [
+        ObjectCandidate(
+            o.centre_xy,
+            o.label,
+            1.0,
+            1,
+            o.name,
+            Outline(o.centre_xy, (0.5 * o.size_m[0], 0.5 * o.size_m[1]), o.yaw_rad),
+        )
+        for o in layout.all_objects
+    ]
 
 
 def room_candidates(layout: Layout) -> list[ObjectCandidate]:
@@ -151,6 +168,7 @@ def plan_scenario(
     start = (float(scenario.robot.start.at[0]), float(scenario.robot.start.at[1]))
     yaw = math.radians(float(scenario.robot.start.yaw))
     reachable = reachable_predicate(truth, start)
+    clearance = ClearanceField.from_obstacles(truth.frame, truth.occupied)
     objects, rooms = object_candidates(layout), room_candidates(layout)
 
     k = build_graph_constraint(graph, cfg)
@@ -187,6 +205,8 @@ def plan_scenario(
                     rooms,
                     match,
                     cfg.seed + calls,
+                    tree.path_outlines(),
+                    clearance if tree.level_to_solve == len(order) - 1 else None,
                 )
                 calls += 1
                 bound, found = result.constraints, list(result.solutions)
