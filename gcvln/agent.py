@@ -46,6 +46,7 @@ from gcvln.agent_views import (
 )
 from gcvln.config import AgentConfig
 from gcvln.errors import GcvlnError
+from gcvln.geometry.outline import fit_outline
 from gcvln.graph import (
     ConstraintType,
     GraphConstraint,
@@ -60,7 +61,13 @@ from gcvln.instruction.graph import InstructionGraph
 from gcvln.perception import make_label_matcher
 from gcvln.planning.navigator import LocalNavigator, NavStatus
 from gcvln.ports import Detector, LabelMatcher
-from gcvln.solver import ObjectCandidate, make_waypoint_solver, solve_object, solve_waypoint
+from gcvln.solver import (
+    ClearanceField,
+    ObjectCandidate,
+    make_waypoint_solver,
+    solve_object,
+    solve_waypoint,
+)
 from gcvln.tree import Advance, Backtrack, BranchKind, Done, NavigationTree, TreeNode
 from gcvln.types import Observation, Pose2D, RobotSpec, Stop, Twist
 
@@ -176,6 +183,7 @@ class GcvlnAgent:
         self._regions: list[RegionView] = []
         self._done: Done | None = None
         self._instance_of: dict[int, Any] = {}  # tree branch id -> object instance id
+        self._resolved: set[int] = set()  # waypoint branches already re-solved once
         self._refinements = 0
         self._emit(
             "decomposed",
@@ -298,6 +306,8 @@ class GcvlnAgent:
         if not arrived:
             reason = "stuck" if nav.status is NavStatus.FAILED else "unreachable"
             self._emit("drive_failed", f"{task.node}: {reason}, {gap:.2f} m short", level="warning")
+            if reason == "unreachable" and task.purpose == "waypoint" and self._resolve(pose):
+                return None
             self.tree.fail_current(f"{reason} ({gap:.2f} m short)")
             self._decide(pose, t)
             return None
@@ -320,21 +330,26 @@ class GcvlnAgent:
         self._refinements += 1
         current = self.tree.current
         coords = dict(self.tree.path_coords())
+        outlines = dict(self.tree.path_outlines())
         by_id = {i.instance_id: i for i in self.perception.map.objects.all_instances()}
         for branch in self.tree.path(current):
             inst = by_id.get(self._instance_of.get(branch.id, -1))
             if inst is not None:
                 xy = inst.footprint_centre_xy
                 coords[branch.node] = (float(xy[0]), float(xy[1]))
+                fitted = fit_outline(inst.footprint_xy, 0.5 * inst.voxel_m)
+                if fitted is not None:
+                    outlines[branch.node] = fitted
         node = self.k.node(current.node)
         origin = coords[waypoint_name(node.stage - 1)]
-        constraints = self.k.bind(current.node, coords, self.start_yaw_rad)
+        constraints = self.k.bind(current.node, coords, self.start_yaw_rad, outlines)
         if not any(c.terms for c in constraints):
             return False
         tic = time.perf_counter()
         sols = solve_waypoint(
             constraints, origin, self.config,
             self._domain(pose, origin), self.solver, self.config.seed + current.level,
+            self._clearance(current.level),
         )  # fmt: skip
         self.planning_ms.append((time.perf_counter() - tic) * 1000.0)
         if not sols:
@@ -346,6 +361,42 @@ class GcvlnAgent:
         if moved <= self.config.final_tolerance_m:
             return False
         self._drive_to(_DriveTask(best, "refine", current.node, "stop"))
+        return True
+
+    def _resolve(self, pose: Pose2D) -> bool:
+        """The waypoint being driven to is out of reach on the map as it is now (it was solved
+        where the map knew nothing, e.g. behind a wall not yet seen): solve it again on this
+        map, once per branch, and drive to the new solution. Its siblings were solved on the
+        same stale map, so backtracking to them first would repeat the mistake. True when a
+        drive started."""
+        tree = self.tree
+        assert tree is not None
+        current = tree.current
+        if not self.config.resolve_unreachable:
+            return False
+        if current.id in self._resolved or not current.is_waypoint:
+            return False
+        self._resolved.add(current.id)
+        coords = tree.path_coords()
+        node = self.k.node(current.node)
+        origin = coords[waypoint_name(node.stage - 1)]
+        constraints = self.k.bind(current.node, coords, self.start_yaw_rad, tree.path_outlines())
+        if not any(c.terms for c in constraints):
+            return False
+        tic = time.perf_counter()
+        sols = solve_waypoint(
+            constraints, origin, self.config, self._domain(pose, origin), self.solver,
+            self.config.seed + current.level, self._clearance(current.level),
+        )  # fmt: skip
+        self.planning_ms.append((time.perf_counter() - tic) * 1000.0)
+        fresh = [s for s in sols if math.dist(s.xy, current.xy) > self.config.waypoint_accept_m]
+        if not fresh:
+            return False
+        best = fresh[0].xy
+        tree.move_current(best, "out of reach on the updated map")
+        self._emit("resolved", f"{current.node} re-solved on the updated map at "
+                   f"({best[0]:.2f}, {best[1]:.2f})", node=current.node, xy=list(best))  # fmt: skip
+        self._drive_to(_DriveTask(best, "waypoint", current.node, "scan"))
         return True
 
     def _scanned_near(self, pose: Pose2D) -> bool:
@@ -420,7 +471,7 @@ class GcvlnAgent:
     ) -> None:
         assert self.tree is not None
         origin = coords[waypoint_name(stage - 1)]
-        constraints = self.k.bind(name, coords, self.start_yaw_rad)
+        constraints = self.k.bind(name, coords, self.start_yaw_rad, self.tree.path_outlines())
         self._regions = region_outlines(name, constraints, origin, self.config.r_max_m)
         if not any(c.terms for c in constraints):
             self.tree.add_solutions(level, [origin])
@@ -429,8 +480,9 @@ class GcvlnAgent:
             return
         domain = self._domain(pose, origin)
         sols = solve_waypoint(
-            constraints, origin, self.config, domain, self.solver, self.config.seed + level
-        )
+            constraints, origin, self.config, domain, self.solver, self.config.seed + level,
+            self._clearance(level),
+        )  # fmt: skip
         self.tree.add_solutions(level, sols)
         self._emit(
             "solved",
@@ -474,6 +526,7 @@ class GcvlnAgent:
                     float(i.confidence),
                     int(i.sightings),
                     i.instance_id,
+                    fit_outline(i.footprint_xy, 0.5 * i.voxel_m),
                 )
                 for i in self.perception.confirmed()
             ]
@@ -524,6 +577,13 @@ class GcvlnAgent:
             self.config.waypoint_clearance_m,
             max_travel_m=self.config.reach_travel_factor * self.config.r_max_m,
         )
+
+    def _clearance(self, level: int) -> ClearanceField | None:
+        """The map's clearance field for the last waypoint (open space counts there)."""
+        if level != len(self.order) - 1 or self.config.final_open_space_per_m <= 0.0:
+            return None
+        grid = self.perception.map.grid
+        return ClearanceField.from_obstacles(grid.frame, grid.occupied)
 
     def _relax(self, name: str, why: str) -> None:
         """Replace every constraint on or from `name` by type 4 (a node nobody can see)."""
