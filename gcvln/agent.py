@@ -55,6 +55,8 @@ from gcvln.graph import (
     sort_graph_constraint,
     waypoint_name,
 )
+from gcvln.graph.library import BoundConstraint, Constraint, EdgeRole
+from gcvln.graph.terms import InsideBoxTerm
 from gcvln.instruction.base import Decomposer
 from gcvln.instruction.factory import make_decomposer
 from gcvln.instruction.graph import InstructionGraph
@@ -150,6 +152,7 @@ class GcvlnAgent:
         self._events: list[dict[str, Any]] = []
         self._now_s = 0.0
         self._relaxed: dict[str, str] = {}
+        self._room_bounds: dict[int, tuple[float, float, float, float]] = {}  # stage -> box
         prompts: list[str] = []
         for node in self.k.nodes:
             if node.kind is not NodeKind.OBJECT or node.ref is None:
@@ -472,6 +475,11 @@ class GcvlnAgent:
         assert self.tree is not None
         origin = coords[waypoint_name(stage - 1)]
         constraints = self.k.bind(name, coords, self.start_yaw_rad, self.tree.path_outlines())
+        box = self._room_bounds.get(stage)
+        if box is not None:
+            stay = Constraint(ConstraintType.ANY, name, (waypoint_name(stage - 1),), stage,
+                              EdgeRole.WAYPOINT)  # fmt: skip
+            constraints = (*constraints, BoundConstraint(stay, (InsideBoxTerm(box),)))
         self._regions = region_outlines(name, constraints, origin, self.config.r_max_m)
         if not any(c.terms for c in constraints):
             self.tree.add_solutions(level, [origin])
@@ -513,6 +521,8 @@ class GcvlnAgent:
                 centre, box = region
                 if box[0] <= origin[0] <= box[1] and box[2] <= origin[1] <= box[3]:
                     self._relax(name, f"the stage starts inside the {ref.name}: type 4")
+                    if self.config.room_inside_bounds:
+                        self._room_bounds[node.stage] = box
                     self.tree.add_solutions(level, [origin])
                     return
                 candidates = [

@@ -120,6 +120,9 @@ class AgentConfig:
     # "Into the kitchen" (a room node with relation through): type 5 around the room's centre
     # (project choice: arrive in the room) instead of method.md's type 3 beyond it (False).
     room_through_as_near: bool = True
+    # "Walk across the kitchen" when the stage starts inside the kitchen: its waypoint stays in
+    # the room's inferred extent (project choice; False: the room is relaxed to type 4 only).
+    room_inside_bounds: bool = True
     # The last waypoint: re-solved this many times on arrival with its objects where the map
     # now puts them, and reached within this tolerance.
     final_refinements: int = 1

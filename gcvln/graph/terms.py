@@ -181,3 +181,40 @@ class HalfPlaneTerm:
 
     def slack(self, points: npt.ArrayLike, radius_m: float) -> FloatArray:
         return np.full(np.asarray(points).reshape(-1, 2).shape[0], radius_m)
+
+
+@dataclass(frozen=True)
+class InsideBoxTerm:
+    """min(0, distance of v inside the box's nearest side): 0 inside, negative outside.
+
+    A pure feasibility term (it adds nothing to the objective inside the box): the waypoint of
+    a stage that starts inside a room stays in the room's extent (project choice).
+    """
+
+    box: Box
+    kind: str = "inside_box"
+
+    def _margin(self, points: npt.ArrayLike) -> FloatArray:
+        p = np.asarray(points, dtype=float).reshape(-1, 2)
+        x0, x1, y0, y1 = self.box
+        m = np.minimum(
+            np.minimum(p[:, 0] - x0, x1 - p[:, 0]), np.minimum(p[:, 1] - y0, y1 - p[:, 1])
+        )
+        return np.asarray(m, dtype=float)
+
+    def evaluate(self, points: npt.ArrayLike) -> FloatArray:
+        return np.asarray(np.minimum(self._margin(points), 0.0), dtype=float)
+
+    def gradient(self, point: npt.ArrayLike) -> FloatArray:
+        p = np.asarray(point, dtype=float).reshape(2)
+        x0, x1, y0, y1 = self.box
+        sides = [(p[0] - x0, (1.0, 0.0)), (x1 - p[0], (-1.0, 0.0)), (p[1] - y0, (0.0, 1.0)),
+                 (y1 - p[1], (0.0, -1.0))]  # fmt: skip
+        margin, direction = min(sides, key=lambda s: s[0])
+        return np.zeros(2) if margin >= 0.0 else np.asarray(direction, dtype=float)
+
+    def bounds(self) -> Box | None:
+        return self.box
+
+    def slack(self, points: npt.ArrayLike, radius_m: float) -> FloatArray:
+        return np.full(np.asarray(points).reshape(-1, 2).shape[0], radius_m)

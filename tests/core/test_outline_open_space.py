@@ -133,3 +133,14 @@ def test_move_current_re_places_a_waypoint_branch() -> None:
     tree.add_solutions(2, [(6.0, 0.0)])
     with pytest.raises(GcvlnError):
         tree.move_current((2.0, 0.0), "too late: w2 was solved from it")
+
+
+def test_inside_box_term_is_feasibility_only() -> None:
+    from gcvln.graph.terms import InsideBoxTerm
+
+    term = InsideBoxTerm((0.0, 4.0, 0.0, 2.0))
+    values = term.evaluate(np.array([[1.0, 1.0], [3.9, 1.9], [4.5, 1.0], [1.0, -0.25]]))
+    assert values == pytest.approx([0.0, 0.0, -0.5, -0.25])
+    assert term.gradient(np.array([4.5, 1.0])) == pytest.approx([-1.0, 0.0])
+    assert term.gradient(np.array([1.0, 1.0])) == pytest.approx([0.0, 0.0])
+    assert term.bounds() == (0.0, 4.0, 0.0, 2.0)
