@@ -46,7 +46,7 @@ from gcvln.agent_views import (
 )
 from gcvln.config import AgentConfig
 from gcvln.errors import GcvlnError
-from gcvln.geometry.outline import fit_outline
+from gcvln.geometry.outline import Outline, fit_outline
 from gcvln.graph import (
     ConstraintType,
     GraphConstraint,
@@ -60,6 +60,7 @@ from gcvln.graph.terms import InsideBoxTerm
 from gcvln.instruction.base import Decomposer
 from gcvln.instruction.factory import make_decomposer
 from gcvln.instruction.graph import InstructionGraph
+from gcvln.mapping.objects import ObjectInstance
 from gcvln.perception import make_label_matcher
 from gcvln.planning.navigator import LocalNavigator, NavStatus
 from gcvln.ports import Detector, LabelMatcher
@@ -70,6 +71,7 @@ from gcvln.solver import (
     solve_object,
     solve_waypoint,
 )
+from gcvln.solver.problem import WaypointSolution
 from gcvln.tree import Advance, Backtrack, BranchKind, Done, NavigationTree, TreeNode
 from gcvln.types import Observation, Pose2D, RobotSpec, Stop, Twist
 
@@ -340,21 +342,10 @@ class GcvlnAgent:
             if inst is not None:
                 xy = inst.footprint_centre_xy
                 coords[branch.node] = (float(xy[0]), float(xy[1]))
-                fitted = fit_outline(inst.footprint_xy, 0.5 * inst.voxel_m)
+                fitted = _outline_of(inst)
                 if fitted is not None:
                     outlines[branch.node] = fitted
-        node = self.k.node(current.node)
-        origin = coords[waypoint_name(node.stage - 1)]
-        constraints = self.k.bind(current.node, coords, self.start_yaw_rad, outlines)
-        if not any(c.terms for c in constraints):
-            return False
-        tic = time.perf_counter()
-        sols = solve_waypoint(
-            constraints, origin, self.config,
-            self._domain(pose, origin), self.solver, self.config.seed + current.level,
-            self._clearance(current.level),
-        )  # fmt: skip
-        self.planning_ms.append((time.perf_counter() - tic) * 1000.0)
+        sols = self._solve_again(current, coords, outlines, pose)
         if not sols:
             return False
         best = sols[0].xy
@@ -380,18 +371,7 @@ class GcvlnAgent:
         if current.id in self._resolved or not current.is_waypoint:
             return False
         self._resolved.add(current.id)
-        coords = tree.path_coords()
-        node = self.k.node(current.node)
-        origin = coords[waypoint_name(node.stage - 1)]
-        constraints = self.k.bind(current.node, coords, self.start_yaw_rad, tree.path_outlines())
-        if not any(c.terms for c in constraints):
-            return False
-        tic = time.perf_counter()
-        sols = solve_waypoint(
-            constraints, origin, self.config, self._domain(pose, origin), self.solver,
-            self.config.seed + current.level, self._clearance(current.level),
-        )  # fmt: skip
-        self.planning_ms.append((time.perf_counter() - tic) * 1000.0)
+        sols = self._solve_again(current, tree.path_coords(), tree.path_outlines(), pose)
         fresh = [s for s in sols if math.dist(s.xy, current.xy) > self.config.waypoint_accept_m]
         if not fresh:
             return False
@@ -401,6 +381,46 @@ class GcvlnAgent:
                    f"({best[0]:.2f}, {best[1]:.2f})", node=current.node, xy=list(best))  # fmt: skip
         self._drive_to(_DriveTask(best, "waypoint", current.node, "scan"))
         return True
+
+    def _solve_again(
+        self,
+        current: TreeNode,
+        coords: dict[str, XY],
+        outlines: dict[str, Outline],
+        pose: Pose2D,
+    ) -> list[WaypointSolution]:
+        """P1 for the waypoint branch being driven to, on the map as it is now (timed into
+        planning_ms); [] when it has no constraint term or no solution."""
+        stage = self.k.node(current.node).stage
+        constraints = self._bind_waypoint(current.node, stage, coords, outlines)
+        if not any(c.terms for c in constraints):
+            return []
+        tic = time.perf_counter()
+        sols = self._solve_p1(constraints, coords[waypoint_name(stage - 1)], current.level, pose)
+        self.planning_ms.append((time.perf_counter() - tic) * 1000.0)
+        return sols
+
+    def _bind_waypoint(
+        self, name: str, stage: int, coords: dict[str, XY], outlines: dict[str, Outline]
+    ) -> tuple[BoundConstraint, ...]:
+        """K's constraints on waypoint `name`, plus the room bound of a stage that starts inside
+        the room it names (room_inside_bounds)."""
+        constraints = self.k.bind(name, coords, self.start_yaw_rad, outlines)
+        box = self._room_bounds.get(stage)
+        if box is None:
+            return constraints
+        stay = Constraint(ConstraintType.ANY, name, (waypoint_name(stage - 1),), stage,
+                          EdgeRole.WAYPOINT)  # fmt: skip
+        return (*constraints, BoundConstraint(stay, (InsideBoxTerm(box),)))
+
+    def _solve_p1(
+        self, constraints: tuple[BoundConstraint, ...], origin: XY, level: int, pose: Pose2D
+    ) -> list[WaypointSolution]:
+        """P1 on the robot's current map: its reachable domain, and open space for the last."""
+        return solve_waypoint(
+            constraints, origin, self.config, self._domain(pose, origin), self.solver,
+            self.config.seed + level, self._clearance(level),
+        )  # fmt: skip
 
     def _scanned_near(self, pose: Pose2D) -> bool:
         return any(math.dist(s, (pose.x, pose.y)) <= self.config.scan_skip_m for s in self._scans)
@@ -474,23 +494,14 @@ class GcvlnAgent:
     ) -> None:
         assert self.tree is not None
         origin = coords[waypoint_name(stage - 1)]
-        constraints = self.k.bind(name, coords, self.start_yaw_rad, self.tree.path_outlines())
-        box = self._room_bounds.get(stage)
-        if box is not None:
-            stay = Constraint(ConstraintType.ANY, name, (waypoint_name(stage - 1),), stage,
-                              EdgeRole.WAYPOINT)  # fmt: skip
-            constraints = (*constraints, BoundConstraint(stay, (InsideBoxTerm(box),)))
+        constraints = self._bind_waypoint(name, stage, coords, self.tree.path_outlines())
         self._regions = region_outlines(name, constraints, origin, self.config.r_max_m)
         if not any(c.terms for c in constraints):
             self.tree.add_solutions(level, [origin])
             self._emit("solved", f"{name}: no constraint term, stays at its parent",
                        node=name, solutions=[list(origin)])  # fmt: skip
             return
-        domain = self._domain(pose, origin)
-        sols = solve_waypoint(
-            constraints, origin, self.config, domain, self.solver, self.config.seed + level,
-            self._clearance(level),
-        )  # fmt: skip
+        sols = self._solve_p1(constraints, origin, level, pose)
         self.tree.add_solutions(level, sols)
         self._emit(
             "solved",
@@ -536,7 +547,7 @@ class GcvlnAgent:
                     float(i.confidence),
                     int(i.sightings),
                     i.instance_id,
-                    fit_outline(i.footprint_xy, 0.5 * i.voxel_m),
+                    _outline_of(i),
                 )
                 for i in self.perception.confirmed()
             ]
@@ -674,3 +685,8 @@ class GcvlnAgent:
 
     def objects_view(self) -> list[ObjectView]:
         return self.perception.objects_view()
+
+
+def _outline_of(instance: ObjectInstance) -> Outline | None:
+    """An instance's footprint rectangle, grown by half a voxel (voxel centres to edges)."""
+    return fit_outline(instance.footprint_xy, 0.5 * instance.voxel_m)

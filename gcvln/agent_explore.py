@@ -35,12 +35,7 @@ class ReachableDomain:
         p = np.asarray(points, dtype=float).reshape(-1, 2)
         if p.shape[0] == 0 or self.mask.size == 0:
             return np.zeros(p.shape[0], dtype=bool)
-        cells = self.frame.to_cell(p)
-        inside = self.frame.inside(cells)
-        out = np.zeros(p.shape[0], dtype=bool)
-        c = cells[inside]
-        out[inside] = self.mask[c[:, 0], c[:, 1]]
-        return out
+        return self.frame.sample(self.mask, p, False)
 
 
 def reachable_domain(

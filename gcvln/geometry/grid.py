@@ -6,6 +6,7 @@ Row index grows with y, column index with x; `origin_xy` is the outer corner of 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -58,6 +59,17 @@ class GridFrame:
             & (c[..., 1] >= 0)
             & (c[..., 1] < self.shape[1])
         )
+
+    def sample(self, values: npt.NDArray[Any], xy: npt.ArrayLike, fill: Any) -> npt.NDArray[Any]:
+        """`values` (an array of `shape`) at the cells holding points (N, 2) in metres; `fill`
+        for points off the grid."""
+        p = np.asarray(xy, dtype=float).reshape(-1, 2)
+        out = np.full(p.shape[0], fill, dtype=values.dtype)
+        cells = self.to_cell(p)
+        inside = self.inside(cells)
+        c = cells[inside]
+        out[inside] = values[c[:, 0], c[:, 1]]
+        return out
 
     @property
     def extent_xy(self) -> tuple[float, float, float, float]:

@@ -37,14 +37,9 @@ class ClearanceField:
 
     def __call__(self, points: npt.ArrayLike) -> FloatArray:
         p = np.asarray(points, dtype=float).reshape(-1, 2)
-        out = np.zeros(p.shape[0])
         if p.shape[0] == 0 or self.distance_m.size == 0:
-            return out
-        cells = self.frame.to_cell(p)
-        inside = self.frame.inside(cells)
-        c = cells[inside]
-        out[inside] = self.distance_m[c[:, 0], c[:, 1]]
-        return out
+            return np.zeros(p.shape[0])
+        return np.asarray(self.frame.sample(self.distance_m, p, 0.0), dtype=float)
 
 
 @dataclass(frozen=True)

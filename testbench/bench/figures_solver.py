@@ -45,12 +45,7 @@ def _floor() -> tuple[GridFrame, np.ndarray]:
 
 def _predicate(frame: GridFrame, reachable: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
     def lookup(points: np.ndarray) -> np.ndarray:
-        cells = frame.to_cell(points)
-        inside = frame.inside(cells)
-        out = np.zeros(len(points), dtype=bool)
-        c = cells[inside]
-        out[inside] = reachable[c[:, 0], c[:, 1]]
-        return out
+        return frame.sample(reachable, points, False)
 
     return lookup
 

@@ -144,12 +144,7 @@ def reachable_predicate(truth: GroundTruth, start_xy: XY) -> Any:
     component = labels == labels[cell]
 
     def reachable(points: np.ndarray) -> np.ndarray:
-        cells = truth.frame.to_cell(points)
-        inside = truth.frame.inside(cells)
-        out = np.zeros(len(points), dtype=bool)
-        c = cells[inside]
-        out[inside] = component[c[:, 0], c[:, 1]]
-        return out
+        return truth.frame.sample(component, points, False)
 
     return reachable
 
