@@ -71,6 +71,7 @@ from gcvln.solver import (
     solve_object,
     solve_waypoint,
 )
+from gcvln.solver.line_of_sight import add_line_of_sight
 from gcvln.solver.problem import WaypointSolution
 from gcvln.tree import Advance, Backtrack, BranchKind, Done, NavigationTree, TreeNode
 from gcvln.types import Observation, Pose2D, RobotSpec, Stop, Twist
@@ -406,6 +407,11 @@ class GcvlnAgent:
         """K's constraints on waypoint `name`, plus the room bound of a stage that starts inside
         the room it names (room_inside_bounds)."""
         constraints = self.k.bind(name, coords, self.start_yaw_rad, outlines)
+        if self.config.object_line_of_sight:
+            constraints = add_line_of_sight(
+                self.k, constraints, coords, self._obstacle_field(), outlines,
+                self.config.line_of_sight_skip_m,
+            )  # fmt: skip
         box = self._room_bounds.get(stage)
         if box is None:
             return constraints
@@ -536,8 +542,12 @@ class GcvlnAgent:
                         self._room_bounds[node.stage] = box
                     self.tree.add_solutions(level, [origin])
                     return
+                extent = Outline(
+                    (0.5 * (box[0] + box[1]), 0.5 * (box[2] + box[3])),
+                    (0.5 * (box[1] - box[0]), 0.5 * (box[3] - box[2])),
+                )
                 candidates = [
-                    ObjectCandidate(centre, ref.name, 1.0, 2, f"room:{room_key(ref.name)}")
+                    ObjectCandidate(centre, ref.name, 1.0, 2, f"room:{room_key(ref.name)}", extent)
                 ]
         else:
             candidates = [
@@ -559,6 +569,7 @@ class GcvlnAgent:
             ref.name, constraints, candidates, self.tree.drive_point(), self.config, direction,
             ref.ordinal, self.matcher, travel_rad=travel,
             count_from_xy=self.k.reference_segment_start(node.stage, coords),
+            sight=self._obstacle_field() if self.config.object_line_of_sight else None,
         )  # fmt: skip
         frontiers = self._frontiers(origin, direction, pose, travel)
         added = self.tree.add_solutions(level, sols, [f.xy for f in frontiers])
@@ -603,6 +614,10 @@ class GcvlnAgent:
         """The map's clearance field for the last waypoint (open space counts there)."""
         if level != len(self.order) - 1 or self.config.final_open_space_per_m <= 0.0:
             return None
+        return self._obstacle_field()
+
+    def _obstacle_field(self) -> ClearanceField:
+        """The clearance field of the map's obstacle cells as they are now."""
         grid = self.perception.map.grid
         return ClearanceField.from_obstacles(grid.frame, grid.occupied)
 

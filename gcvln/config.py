@@ -95,8 +95,11 @@ class AgentConfig:
     objective_shaping: bool = True
     # Weight of the waypoint edge's angle term when objects constrain the waypoint (1 = paper),
     waypoint_angle_weight_with_objects: float = 0.0
-    # and a tie-break toward the shorter drive from the parent, objective units per m (0 = paper).
-    tie_break_per_m: float = 0.01
+    # and a preference for the shorter drive from the parent, objective units per m (0 = paper):
+    # of two stops that meet the instruction about as well, the one on the near side ("stop at
+    # the bed" on the side one comes from, not round its far side). Chosen on the library
+    # (docs/method-notes.md: 0.01, a bare tie-break, and 0.1 measured).
+    tie_break_per_m: float = 0.1
     # Distance baseline d of a "near" object's type 5 (built into K by build_graph_constraint,
     # so the agent and `testbench plan` agree). Project choice: "stop next to X" is 1 m from
     # X's visible centre, where a one-camera map puts it; the paper's generic d is 1.5 m (set
@@ -116,6 +119,13 @@ class AgentConfig:
     # is solved again once on the updated map before the tree backtracks to its siblings,
     # which were solved on the same stale map (project choice; False: backtrack at once).
     resolve_unreachable: bool = True
+    # A near, pass or through object must be in sight of the waypoint it places: no known
+    # obstacle on the straight segment between them, bar the last line_of_sight_skip_m next to
+    # the object (project choice: the paper's straight-line sets reach through walls, so "stop
+    # by the stairs" lands in the next room and "through the door" in the room beside; False:
+    # the paper's sets).
+    object_line_of_sight: bool = True
+    line_of_sight_skip_m: float = 0.15
     open_space_cap_m: float = 0.75
     # "Into the kitchen" (a room node with relation through): type 5 around the room's centre
     # (project choice: arrive in the room) instead of method.md's type 3 beyond it (False).

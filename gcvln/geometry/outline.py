@@ -53,6 +53,13 @@ class Outline:
         along = np.maximum(np.abs(u) - half_segment, 0.0)
         return np.asarray(np.maximum(np.hypot(along, w) - short_m, 0.0), dtype=float)
 
+    def rectangle_distance(self, points: npt.ArrayLike) -> FloatArray:
+        """(N,) distance of each point to the rectangle itself (corners square), 0 inside."""
+        u, w, long_m, short_m = self._frame(points)
+        du = np.maximum(np.abs(u) - long_m, 0.0)
+        dw = np.maximum(np.abs(w) - short_m, 0.0)
+        return np.asarray(np.hypot(du, dw), dtype=float)
+
     def nearest(self, point: npt.ArrayLike) -> FloatArray:
         """The rounded outline's point nearest to `point` (2,) (the point itself inside)."""
         p = np.asarray(point, dtype=float).reshape(2)

@@ -18,6 +18,7 @@ from gcvln.config import AgentConfig
 from gcvln.graph.constraint_graph import GraphConstraint, NodeKind
 from gcvln.graph.library import XY, BoundConstraint, Constraint, ConstraintType, EdgeRole
 from gcvln.graph.terms import Outline
+from gcvln.solver.line_of_sight import add_line_of_sight
 from gcvln.solver.objects import ObjectCandidate, ObjectSolution, solve_object
 from gcvln.solver.open_space import ClearanceField
 from gcvln.solver.problem import Reachable, WaypointProblem, WaypointSolution, WaypointSolver
@@ -50,6 +51,7 @@ def solve_node(
     rng_seed: int | None = None,
     outlines: Mapping[str, Outline] | None = None,
     clearance: ClearanceField | None = None,
+    obstacles: ClearanceField | None = None,
 ) -> NodeSolve:
     """Solve node `name` of K from the solved `coords` of its path (tree.path_coords()).
 
@@ -58,12 +60,18 @@ def solve_node(
     objects/rooms: the candidates on the caller's map (rooms for nodes with ObjectRef.room).
     matcher: LabelMatcher, callable or None (exact labels).
     outlines: the footprints of solved object nodes (tree.path_outlines()); clearance: the map's
-    clearance field, given for the last waypoint so that open space counts.
+    clearance field, given for the last waypoint so that open space counts; obstacles: the map's
+    clearance field for any waypoint, so that near, pass and through objects must be in sight
+    (config.object_line_of_sight).
     """
     node = k.node(name)
     bound = k.bind(name, coords, start_yaw_rad, outlines)
     found: tuple[WaypointSolution | ObjectSolution, ...]
     if node.kind is NodeKind.WAYPOINT:
+        if config.object_line_of_sight:
+            bound = add_line_of_sight(
+                k, bound, coords, obstacles, outlines, config.line_of_sight_skip_m
+            )
         shaped = shape_objective(bound, robot_xy, config, clearance)
         problem = WaypointProblem.from_config(shaped, robot_xy, config, reachable, rng_seed)
         found = tuple(solver.solve(problem))
@@ -82,6 +90,7 @@ def solve_node(
                 matcher=matcher,
                 travel_rad=k.reference_heading_rad(node.stage, coords, start_yaw_rad),
                 count_from_xy=k.reference_segment_start(node.stage, coords),
+                sight=obstacles if config.object_line_of_sight else None,
             )
         )
     return NodeSolve(name, bound, found, (float(robot_xy[0]), float(robot_xy[1])))

@@ -1,10 +1,11 @@
 """Solving an object node: the caller's object instances that satisfy every parent constraint.
 
 No objective (paper): candidates are filtered by label, by distance from the stage's start
-(r_max, as waypoints) and by min(c) >= 0 for every constraint from the node's parents, then
-ordered by constraint score (sum of sum(c)), agreement with the stage's direction (what ranks
-the type 4 searches of near/pass/weave objects; the direction of travel when the stage's is
-unknown), detection confidence and sightings.
+(r_max, as waypoints, to the candidate's outline when it has one) and by min(c) >= 0 for every
+constraint from the node's parents, then ordered by constraint score (sum of sum(c)), by
+whether a known obstacle hides them from the search origin (given the map), agreement with
+the stage's direction (what ranks the type 4 searches of near/pass/weave objects; the
+direction of travel when the stage's is unknown), detection confidence and sightings.
 An ordinal ("the second door") sorts the node's candidates (label, before the constraints) by
 signed distance along the direction of travel and puts the n-th first, if it satisfies the
 constraints; with fewer than n candidates the n-th is not seen yet: no solution. Given the
@@ -26,6 +27,8 @@ import numpy as np
 from gcvln.config import AgentConfig
 from gcvln.graph.library import XY, BoundConstraint
 from gcvln.graph.terms import Outline
+from gcvln.solver.line_of_sight import SightTerm
+from gcvln.solver.open_space import ClearanceField
 
 log = logging.getLogger(__name__)
 
@@ -98,6 +101,7 @@ def solve_object(
     matcher: LabelMatch | Any = None,
     travel_rad: float | None = None,
     count_from_xy: XY | None = None,
+    sight: ClearanceField | None = None,
 ) -> list[ObjectSolution]:
     """Up to config.max_solutions object solutions, best first; [] when none qualifies.
 
@@ -106,7 +110,9 @@ def solve_object(
     callable, or None for exact (case- and space-insensitive) label equality; travel_rad: the
     direction of travel into the stage (its "front"), None to count ordinals along
     direction_rad as before; count_from_xy: where that travel began (ordinals count only
-    candidates ahead of it), None for no such bound.
+    candidates ahead of it), None for no such bound; sight: the map's clearance field, when
+    given candidates in sight of origin_xy rank before those behind a known obstacle (after
+    the constraint score: the bed in this room before the one through the wall).
     """
     match = _as_match(matcher)
     pool = [c for c in candidates if match(name, c.label)]
@@ -115,7 +121,7 @@ def solve_object(
     xy = np.asarray([c.xy for c in pool], dtype=float).reshape(-1, 2)
     ox, oy = origin_xy
     offset = xy - np.asarray([ox, oy])
-    ok = np.hypot(offset[:, 0], offset[:, 1]) <= config.r_max_m
+    ok = _range_m(pool, offset, origin_xy) <= config.r_max_m
     score = np.zeros(len(pool))
     for c in constraints:
         ok &= c.min(xy) >= 0.0
@@ -128,9 +134,16 @@ def solve_object(
         along = np.hypot(offset[:, 0], offset[:, 1])
         alignment = np.zeros(len(pool))
     keep = np.flatnonzero(ok)
+    hidden = _hidden(pool, origin_xy, sight)
     ranked = sorted(
         keep.tolist(),
-        key=lambda i: (-score[i], -alignment[i], -pool[i].confidence, -pool[i].sightings),
+        key=lambda i: (
+            -score[i],
+            hidden[i],
+            -alignment[i],
+            -pool[i].confidence,
+            -pool[i].sightings,
+        ),
     )
     if ordinal is not None:
         counted, key = _ordinal_pool(
@@ -145,6 +158,26 @@ def solve_object(
         ObjectSolution(pool[i], float(score[i]), float(alignment[i]))
         for i in ranked[: config.max_solutions]
     ]
+
+
+def _range_m(pool: Sequence[ObjectCandidate], offset: np.ndarray, origin_xy: XY) -> np.ndarray:
+    """(N,) distance from the search origin to each candidate: to its outline when the map
+    knows one (a room whose near side is in reach is in range though its centre is not), else
+    to its centre."""
+    out = np.hypot(offset[:, 0], offset[:, 1])
+    for i, c in enumerate(pool):
+        if c.outline is not None:
+            out[i] = float(c.outline.distance(origin_xy)[0])
+    return out
+
+
+def _hidden(
+    pool: Sequence[ObjectCandidate], origin_xy: XY, sight: ClearanceField | None
+) -> list[bool]:
+    """Per candidate: whether a known obstacle stands between origin_xy and it."""
+    if sight is None:
+        return [False] * len(pool)
+    return [bool(SightTerm(sight, c.xy, c.outline).blocked(origin_xy)[0]) for c in pool]
 
 
 # The stage's turn relative to travel beyond which an ordinal counts one side only: "on your

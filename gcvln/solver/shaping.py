@@ -7,7 +7,8 @@ P1 maximises the sum of every term. Two terms of the library behave badly in tha
   positive part counts less in the objective (0: not at all), its sign is kept, so the
   feasible set (min(c) >= 0) is exactly the paper's;
 - a flat objective (type 5 alone, whose maximum is a whole ring) leaves ties to the lattice
-  order; `tie_break_per_m` adds a small term that prefers the shorter drive from the parent;
+  order; `tie_break_per_m` adds a term that prefers the shorter drive from the parent (also
+  between stops that differ a little in the constraints' value: the near side of an object);
 - given a clearance field (the caller passes one for the last waypoint), a term that prefers
   open space, `final_open_space_per_m` per metre of clearance up to `open_space_cap_m`: the
   stop in front of a bookshelf rather than wedged beside it (gcvln.solver.open_space).

@@ -5,7 +5,8 @@ nodes from candidates, the navigation tree with backtracking), with ground truth
 perception: every object of the layout is a candidate (label matched by the agent's label
 matcher), rooms are candidates at their rectangle's centre, and a point is reachable when its
 cell is free on the inflated ground-truth grid and connected to the start. r_max applies as in
-a run, measured from where the robot stands (the deepest waypoint or frontier on the branch):
+a run, measured from where the robot stands (the deepest waypoint or frontier on the branch)
+to a candidate's outline (its centre when it has none):
 objects farther away are not "seen", and the tree explores toward them along the stage's
 direction (frontier branches: P1 of the stage's own direction constraint), as the agent
 would. The goal distance is geodesic on that grid (Euclidean only if the grid has no path).
@@ -22,6 +23,7 @@ from typing import Any
 import numpy as np
 from scipy import ndimage
 
+from gcvln.agent_rooms import room_key
 from gcvln.config import AgentConfig
 from gcvln.geometry.outline import Outline
 from gcvln.graph import (
@@ -126,12 +128,15 @@ def object_candidates(layout: Layout) -> list[ObjectCandidate]:
 
 
 def room_candidates(layout: Layout) -> list[ObjectCandidate]:
-    """Rooms as candidates at their centres, labelled with their names."""
+    """Rooms as candidates at their centres, labelled with their names, outlined by their
+    rectangles (the search range reaches a room's near side)."""
     out = []
     for room in layout.rooms:
         cx = 0.5 * (room.min_xy[0] + room.max_xy[0])
         cy = 0.5 * (room.min_xy[1] + room.max_xy[1])
-        out.append(ObjectCandidate((cx, cy), room.name.replace("_", " "), 1.0, 1, room.name))
+        half = (0.5 * (room.max_xy[0] - room.min_xy[0]), 0.5 * (room.max_xy[1] - room.min_xy[1]))
+        name = room.name.replace("_", " ")
+        out.append(ObjectCandidate((cx, cy), name, 1.0, 1, room.name, Outline((cx, cy), half)))
     return out
 
 
@@ -202,6 +207,7 @@ def plan_scenario(
                     cfg.seed + calls,
                     tree.path_outlines(),
                     clearance if tree.level_to_solve == len(order) - 1 else None,
+                    clearance,
                 )
                 calls += 1
                 bound, found = result.constraints, list(result.solutions)
@@ -261,6 +267,17 @@ def _unseen_nodes(
     out = set()
     for node in k.nodes:
         if node.kind is not NodeKind.OBJECT or node.ref is None:
+            continue
+        if node.ref.room and room_key(node.ref.name) is None:
+            # As in a run: a room the marker prior does not know (hall, corridor ...) cannot be
+            # located from what a detector sees, whatever the layout calls its rooms.
+            log.warning(
+                "%s ('%s'): no marker objects locate this room; its constraints are relaxed "
+                "to type 4",
+                node.name,
+                node.ref.name,
+            )
+            out.add(node.name)
             continue
         pool = rooms if node.ref.room else objects
         if not any(match.matches(node.ref.name, c.label) for c in pool):

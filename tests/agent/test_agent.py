@@ -48,7 +48,10 @@ def test_reaches_the_sofa_and_stops() -> None:
     ep = run(_agent("Walk forward and stop next to the sofa."), world, max_steps=2400)
     assert ep.action == Stop("stopped")
     end = ep.poses[-1]
-    assert math.hypot(end.x - 4.0, end.y) < 2.0
+    # Within a scenario goal radius (1.5 m) of the sofa's footprint (x 3.1..4.9, y -0.4..0.4).
+    gap_x = max(3.1 - end.x, 0.0, end.x - 4.9)
+    gap_y = max(abs(end.y) - 0.4, 0.0)
+    assert math.hypot(gap_x, gap_y) < 1.5
 
 
 def _backtrack_world() -> list:

@@ -1,0 +1,30 @@
+"""`testbench plan` on the scenario library: the method on each fully known map puts its last
+waypoint inside the goal radius wherever the scenario expects success (issue acceptance)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from gcvln.instruction import make_decomposer
+from testbench.plan.planner import plan_scenario
+from testbench.scenario import load_scenario
+
+ROOT = Path(__file__).resolve().parents[2]
+SUCCESS = [
+    p
+    for p in sorted((ROOT / "scenarios").glob("*.yaml"))
+    if (e := load_scenario(p).expect) is not None and e.success
+]
+
+
+@pytest.mark.parametrize("path", SUCCESS, ids=[p.stem for p in SUCCESS])
+def test_plan_reaches_the_goal(path: Path) -> None:
+    scenario = load_scenario(path)
+    graph = make_decomposer(scenario.agent.decomposer).decompose(scenario.instruction)
+    result = plan_scenario(scenario, graph)
+    assert result.goal_distance_m <= result.goal_radius_m, (
+        f"final {result.waypoints[-1]} is {result.goal_distance_m:.2f} m "
+        f"({result.goal_distance_kind}) from the goal, radius {result.goal_radius_m} m"
+    )
