@@ -32,6 +32,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from gcvln.agent_explore import Frontier, ReachableDomain, frontier_points, reachable_domain
 from gcvln.agent_perception import Perception
 from gcvln.agent_rooms import room_key, room_markers, room_region
@@ -312,11 +314,14 @@ class GcvlnAgent:
         if not arrived:
             reason = "stuck" if nav.status is NavStatus.FAILED else "unreachable"
             self._emit("drive_failed", f"{task.node}: {reason}, {gap:.2f} m short", level="warning")
-            if reason == "unreachable" and task.purpose == "waypoint" and self._resolve(pose):
+            if task.purpose == "waypoint" and self._accept_here(pose):
+                arrived = True
+            elif reason == "unreachable" and task.purpose == "waypoint" and self._resolve(pose):
                 return None
-            self.tree.fail_current(f"{reason} ({gap:.2f} m short)")
-            self._decide(pose, t)
-            return None
+            else:
+                self.tree.fail_current(f"{reason} ({gap:.2f} m short)")
+                self._decide(pose, t)
+                return None
         self._emit("arrived", f"at {task.node} ({gap:.2f} m)", purpose=task.purpose)
         last = self.tree.current.level == len(self.order) - 1
         if last and task.purpose in ("waypoint", "backtrack", "refine") and self._refine(pose):
@@ -356,6 +361,32 @@ class GcvlnAgent:
         if moved <= self.config.final_tolerance_m:
             return False
         self._drive_to(_DriveTask(best, "refine", current.node, "stop"))
+        return True
+
+    def _accept_here(self, pose: Pose2D) -> bool:
+        """A drive to an intermediate waypoint ended short, but where the robot stands meets
+        every constraint of that waypoint on the map as it is now, at least L from the stage's
+        start ("go down the hallway" as far as the hallway goes): the waypoint moves here and
+        counts as reached (config.accept_drive_end). True when it did."""
+        tree = self.tree
+        assert tree is not None
+        current = tree.current
+        if not self.config.accept_drive_end or not current.is_waypoint:
+            return False
+        if current.level == len(self.order) - 1:
+            return False  # the stop itself is placed by refinement, not by where a drive ended
+        here = (float(pose.x), float(pose.y))
+        stage = self.k.node(current.node).stage
+        coords = tree.path_coords()
+        if math.dist(here, coords[waypoint_name(stage - 1)]) < self.config.exclusion_radius_m:
+            return False
+        constraints = self._bind_waypoint(current.node, stage, coords, tree.path_outlines())
+        point = np.asarray([here])
+        if any(float(c.min(point)[0]) < 0.0 for c in constraints):
+            return False
+        tree.move_current(here, "the drive's end meets the waypoint's constraints")
+        self._emit("accepted", f"{current.node}: the drive's end ({here[0]:.2f}, {here[1]:.2f}) "
+                   "meets its constraints", node=current.node, xy=list(here))  # fmt: skip
         return True
 
     def _resolve(self, pose: Pose2D) -> bool:

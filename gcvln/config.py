@@ -119,6 +119,11 @@ class AgentConfig:
     # is solved again once on the updated map before the tree backtracks to its siblings,
     # which were solved on the same stale map (project choice; False: backtrack at once).
     resolve_unreachable: bool = True
+    # A drive to an intermediate waypoint that ends short (out of reach, stuck) where the robot
+    # stands meets every constraint of that waypoint, at least L from the stage's start: the
+    # waypoint is taken as reached there, before re-solving or backtracking (project choice:
+    # "go down the hallway" ends where the hallway does; False: re-solve, then backtrack).
+    accept_drive_end: bool = True
     # A near, pass or through object must be in sight of the waypoint it places: no known
     # obstacle on the straight segment between them, bar the last line_of_sight_skip_m next to
     # the object (project choice: the paper's straight-line sets reach through walls, so "stop

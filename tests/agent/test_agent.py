@@ -11,6 +11,7 @@ from gcvln.agent import Budget, GcvlnAgent
 from gcvln.baselines import LandmarkAgent
 from gcvln.config import AgentConfig
 from gcvln.errors import InstructionError, PerceptionError
+from gcvln.mapping.synthetic import Box
 from gcvln.types import Stop
 from tests.agent.harness import ROBOT, SegDetector, box_at, room, run
 
@@ -52,6 +53,26 @@ def test_reaches_the_sofa_and_stops() -> None:
     gap_x = max(3.1 - end.x, 0.0, end.x - 4.9)
     gap_y = max(abs(end.y) - 0.4, 0.0)
     assert math.hypot(gap_x, gap_y) < 1.5
+
+
+def test_a_drive_that_ends_short_where_the_waypoint_holds_counts_as_arrived() -> None:
+    """ "Walk forward" down a hall whose end (a block 5.1 m ahead) is beyond perception range at
+    the start: w1 is solved in unknown space behind it; the drive ends before the block, still
+    straight ahead of the start, so w1 moves there instead of being re-solved or backtracked."""
+    world = [*room(10, 4.0), Box((5.1, -2.0, 0.0), (9.0, 2.0, 1.0))]
+    text = "Walk forward, then turn left and walk forward."
+    ep = run(_agent(text, time_s=120.0), world, max_steps=2400)
+    kinds = [e["kind"] for e in ep.events]
+    assert "drive_failed" in kinds, kinds
+    accepted = [e for e in ep.events if e["kind"] == "accepted"]
+    assert accepted and accepted[0]["fields"]["node"] == "w1"
+    x, y = accepted[0]["fields"]["xy"]
+    assert 3.5 < x < 5.1 and abs(y) < 0.7
+    assert "tree_backtrack" not in kinds[: kinds.index("accepted")]
+    assert ep.action == Stop("stopped")
+    # Without the rule the same drive ends in a re-solve or a backtrack.
+    ep_off = run(_agent(text, time_s=120.0, accept_drive_end=False), world, max_steps=2400)
+    assert "accepted" not in [e["kind"] for e in ep_off.events]
 
 
 def _backtrack_world() -> list:
