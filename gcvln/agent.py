@@ -235,9 +235,12 @@ class GcvlnAgent:
                 cmd = self.scan.step(pose, frame_stamp, t)
                 if cmd is not None:
                     return self.nav.follower.drive(cmd, t)
-                self._emit("scan_done", f"scan done at ({pose.x:.2f}, {pose.y:.2f})",
+                blocked = " (ended early: blocked, cannot turn here)" if self.scan.blocked else ""
+                self._emit("scan_done", f"scan done at ({pose.x:.2f}, {pose.y:.2f}){blocked}",
                            turned_deg=round(math.degrees(self.scan.turned_rad), 1),
-                           objects=len(self.perception.confirmed()))  # fmt: skip
+                           objects=len(self.perception.confirmed()),
+                           blocked=self.scan.blocked,
+                           level="warning" if self.scan.blocked else "info")  # fmt: skip
                 self._decide(pose, t)
                 continue
             if mode in (Mode.DRIVE, Mode.FINAL):

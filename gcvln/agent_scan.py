@@ -37,6 +37,7 @@ class ScanBehaviour:
         self._view_start_s = 0.0
         self._last_yaw: float | None = None
         self.turned_rad = 0.0  # accumulated |yaw change| during the current scan
+        self.blocked = False  # the current scan ended early: the robot could not turn
         self.active = False
 
     def start(self, pose: Pose2D, stamp_s: float) -> None:
@@ -49,6 +50,7 @@ class ScanBehaviour:
         self._last_yaw = pose.yaw
         self._unwrapped = pose.yaw
         self.turned_rad = 0.0
+        self.blocked = False
         self.active = True
 
     @property
@@ -71,7 +73,11 @@ class ScanBehaviour:
         if abs(err) > p.heading_tolerance_rad:
             self._settled_s = None
             if stamp_s - self._view_start_s > 3.0 * p.view_timeout_s:
-                return self._next(stamp_s)  # cannot turn (blocked): do not hang here
+                # Cannot turn here (blocked): every later view is as far out of reach, so the
+                # scan ends with what was seen rather than spending a timeout on each.
+                self.blocked = True
+                self.active = False
+                return None
             w_max = p.speed_fraction * self.robot.max_angular_speed_rad_s
             # Slow down near the target within the angular acceleration limit.
             w_stop = math.sqrt(2.0 * self.robot.max_angular_accel_rad_s2 * abs(err))

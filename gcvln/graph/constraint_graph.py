@@ -107,17 +107,30 @@ class GraphConstraint:
     ) -> float:
         """ "front" of stage t: the heading of w_{t-2} -> w_{t-1}, the start yaw for stage 1.
 
-        A zero displacement (or an unsolved waypoint) keeps the previous stage's heading.
+        When stage t-1 went through an object ("through the door"), the heading of w_{t-2} ->
+        that object instead: the passage's axis, which type 3's wide cone lets w_{t-1} stray
+        from (project choice). A zero displacement (or an unsolved waypoint) keeps the previous
+        stage's heading.
         """
         heading = start_yaw_rad
         for s in range(2, t + 1):
             a, b = coords.get(waypoint_name(s - 2)), coords.get(waypoint_name(s - 1))
             if a is None or b is None:
                 break
+            passage = self._through_object(s - 1, coords)
+            if passage is not None and math.dist(a, passage) > _MIN_DISPLACEMENT_M:
+                b = passage
             dx, dy = b[0] - a[0], b[1] - a[1]
             if math.hypot(dx, dy) > _MIN_DISPLACEMENT_M:
                 heading = math.atan2(dy, dx)
         return heading
+
+    def _through_object(self, t: int, coords: Mapping[str, XY]) -> XY | None:
+        """Where the object stage t goes through is, when it has one solved (type 3 on w_t)."""
+        for c in self.constraints_on(waypoint_name(t)):
+            if c.ctype is ConstraintType.THROUGH and c.parents[1] in coords:
+                return coords[c.parents[1]]
+        return None
 
     def reference_segment_start(self, t: int, coords: Mapping[str, XY]) -> XY | None:
         """Where the travel that sets stage t's "front" began: w_{s-1} of the latest nonzero
