@@ -77,13 +77,14 @@ BOOTSTRAP_RESAMPLES = 2000
 
 
 def scenario_files(folder: Path) -> list[Path]:
-    """The library's scenarios that expect success (the ones an ablation can lose)."""
+    """The library's scenarios whose goal is meant to be reached (the ones an ablation can
+    lose): those that expect success and the known failures, which carry no expect."""
     from testbench.scenario import load_scenario
 
     out = []
     for path in sorted(folder.glob("*.yaml")):
-        scenario = load_scenario(path)
-        if scenario.expect is not None and scenario.expect.success:
+        expect = load_scenario(path).expect
+        if expect is None or expect.success:
             out.append(path)
     return out
 
@@ -209,7 +210,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     files = scenario_files(args.scenarios)
     print(
-        f"{len(files)} scenarios that expect success, {args.seeds} seeds, mode {args.mode}",
+        f"{len(files)} scenarios meant to reach their goal, {args.seeds} seeds, mode {args.mode}",
         file=sys.stderr,
     )
     results: dict[str, dict[str, Any]] = {}

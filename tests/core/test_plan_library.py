@@ -1,5 +1,5 @@
 """`testbench plan` on the scenario library: the method on each fully known map puts its last
-waypoint inside the goal radius wherever the scenario expects success (issue acceptance)."""
+waypoint inside the goal radius wherever the goal is meant to be reached."""
 
 from __future__ import annotations
 
@@ -12,10 +12,12 @@ from testbench.plan.planner import plan_scenario
 from testbench.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
+# Every scenario whose goal is meant to be reached: those that expect success and the agent's
+# known failures (no expect); not the deliberate give-up and fault scenarios.
 SUCCESS = [
     p
     for p in sorted((ROOT / "scenarios").glob("*.yaml"))
-    if (e := load_scenario(p).expect) is not None and e.success
+    if (e := load_scenario(p).expect) is None or e.success
 ]
 
 

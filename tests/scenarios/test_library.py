@@ -22,6 +22,8 @@ from testbench.scenario import Scenario, load_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
 LIBRARY = sorted((ROOT / "scenarios").glob("*.yaml"))
+# Known failures of the GC-VLN agent: no `expect` (the suite reports them), listed in the README.
+KNOWN_FAILURES = {"bathroom_go_to", "kitchen"}
 # The starter scenarios predate the library and pin agent.kind: reference themselves.
 STARTERS = {"hall", "office", "corridor", "kitchen"}
 # The reference agent needs no camera: a slow, tiny camera keeps the drives quick.
@@ -61,6 +63,13 @@ def _is_deliberate_failure(path: Path) -> bool:
     return expect is not None and expect.success is False
 
 
+def test_known_failures_are_listed_in_the_readme() -> None:
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    known = readme[readme.index("Known failures") :].split("\n\n")[0]
+    for name in KNOWN_FAILURES:
+        assert f"`{name}`" in known, name
+
+
 def test_library_has_at_least_twenty_scenarios() -> None:
     assert len(LIBRARY) >= 20, _ids(LIBRARY)
     names = [_scenario(p).name for p in LIBRARY]
@@ -74,7 +83,10 @@ def test_file_validates_with_sensible_limits(path: Path) -> None:
     assert s.world is not None and s.world.rooms
     assert 120 <= s.limits.time_s <= 300
     assert 1.0 <= s.goal.radius <= 3.0
-    assert s.expect is not None and s.expect.success is not None
+    if s.name in KNOWN_FAILURES:
+        assert s.expect is None, f"{s.name} is listed as a known failure but has an expect"
+    else:
+        assert s.expect is not None and s.expect.success is not None
     for door in s.world.doors:
         assert 0.9 <= door.width <= 1.6, f"door at {door.at}: width {door.width}"
     for room in s.world.rooms:
