@@ -91,7 +91,8 @@ def region_outlines(
     in_range = np.hypot(pts[:, 0] - origin_xy[0], pts[:, 1] - origin_xy[1]) <= r_max_m
     out: list[RegionView] = []
     for c in constraints:
-        ok = in_range & (c.min(pts) >= 0.0)
+        ok = in_range.copy()
+        ok[in_range] = c.satisfied(pts[in_range])
         mask = ok.reshape(gx.shape).astype(np.uint8)
         if not mask.any():
             continue

@@ -174,6 +174,18 @@ class BoundConstraint:
             return np.zeros(v.shape[0])
         return np.asarray(v.min(axis=1), dtype=float)
 
+    def satisfied(self, points: npt.ArrayLike) -> npt.NDArray[np.bool_]:
+        """(N,) min(c) >= 0, each term evaluated only where the earlier ones hold (a costly
+        term such as line of sight comes last and sees few points)."""
+        p = np.asarray(points, dtype=float).reshape(-1, 2)
+        ok = np.ones(p.shape[0], dtype=bool)
+        for term in self.terms:
+            idx = np.flatnonzero(ok)
+            if idx.size == 0:
+                break
+            ok[idx] = term.evaluate(p[idx]) >= 0.0
+        return ok
+
     def bounds(self) -> Box | None:
         """A box holding the satisfied set (intersection of the terms' boxes), or None."""
         box: Box | None = None

@@ -67,9 +67,13 @@ class SightTerm:
         for lo in range(0, p.shape[0], _BATCH):
             chunk = p[lo : lo + _BATCH]
             span = target[None, :] - chunk
-            length = float(np.hypot(span[:, 0], span[:, 1]).max())
-            n = max(int(np.ceil(length / (_STEP_CELLS * frame.cell_m))), 1)
-            s = (np.arange(n + 1) / n)[None, :, None]
+            length = np.hypot(span[:, 0], span[:, 1])
+            step = _STEP_CELLS * frame.cell_m
+            n = max(int(np.ceil(float(length.max()) / step)), 1)
+            # The same samples for a point whatever its batch: every `step` from it, then the
+            # target itself.
+            along = np.minimum(np.arange(n + 1)[None, :] * step, length[:, None])
+            s = (along / np.maximum(length, 1e-9)[:, None])[:, :, None]
             samples = (chunk[:, None, :] + s * span[:, None, :]).reshape(-1, 2)
             wall = frame.sample(self.field.distance_m, samples, np.inf) < half_cell
             wall &= ~self._near_target(samples)

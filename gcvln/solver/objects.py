@@ -124,7 +124,7 @@ def solve_object(
     ok = _range_m(pool, offset, origin_xy) <= config.r_max_m
     score = np.zeros(len(pool))
     for c in constraints:
-        ok &= c.min(xy) >= 0.0
+        ok &= c.satisfied(xy)
         score += c.sum(xy)
     facing = direction_rad if direction_rad is not None else travel_rad
     if facing is not None:

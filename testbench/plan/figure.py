@@ -165,10 +165,10 @@ def _draw_regions(ax: Axes, result: PlanResult, extent: tuple[float, float, floa
         for c in record.constraints:
             if not c.terms:
                 continue
-            ok = c.min(pts) >= 0
-            ok &= np.hypot(pts[:, 0] - parent[0], pts[:, 1] - parent[1]) <= (
+            ok = np.hypot(pts[:, 0] - parent[0], pts[:, 1] - parent[1]) <= (
                 result.tree.config.r_max_m
             )
+            ok[ok] = c.satisfied(pts[ok])
             mask = ok.reshape(gx.shape).astype(float)
             if not mask.any():
                 continue
