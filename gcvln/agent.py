@@ -192,6 +192,7 @@ class GcvlnAgent:
         self._done: Done | None = None
         self._instance_of: dict[int, Any] = {}  # tree branch id -> object instance id
         self._resolved: set[int] = set()  # waypoint branches already re-solved once
+        self._obstacle_cache: tuple[int, ClearanceField] | None = None  # (map version, field)
         self._refinements = 0
         self._emit(
             "decomposed",
@@ -576,10 +577,7 @@ class GcvlnAgent:
                         self._room_bounds[node.stage] = box
                     self.tree.add_solutions(level, [origin])
                     return
-                extent = Outline(
-                    (0.5 * (box[0] + box[1]), 0.5 * (box[2] + box[3])),
-                    (0.5 * (box[1] - box[0]), 0.5 * (box[3] - box[2])),
-                )
+                extent = Outline.from_box(*box)
                 candidates = [
                     ObjectCandidate(centre, ref.name, 1.0, 2, f"room:{room_key(ref.name)}", extent)
                 ]
@@ -651,9 +649,14 @@ class GcvlnAgent:
         return self._obstacle_field()
 
     def _obstacle_field(self) -> ClearanceField:
-        """The clearance field of the map's obstacle cells as they are now."""
+        """The clearance field of the map's obstacle cells as they are now (computed once per
+        map version: one decision binds, solves and ranks with the same field)."""
         grid = self.perception.map.grid
-        return ClearanceField.from_obstacles(grid.frame, grid.occupied)
+        cached = self._obstacle_cache
+        if cached is None or cached[0] != grid.version:
+            cached = (grid.version, ClearanceField.from_obstacles(grid.frame, grid.occupied))
+            self._obstacle_cache = cached
+        return cached[1]
 
     def _relax(self, name: str, why: str) -> None:
         """Replace every constraint on or from `name` by type 4 (a node nobody can see)."""

@@ -34,6 +34,14 @@ class Outline:
     half_size_m: tuple[float, float]
     yaw_rad: float = 0.0
 
+    @classmethod
+    def from_box(cls, x_min: float, x_max: float, y_min: float, y_max: float) -> Outline:
+        """The axis-aligned rectangle of a box (map frame, m)."""
+        return cls(
+            (0.5 * (x_min + x_max), 0.5 * (y_min + y_max)),
+            (0.5 * (x_max - x_min), 0.5 * (y_max - y_min)),
+        )
+
     def _frame(self, points: npt.ArrayLike) -> tuple[FloatArray, FloatArray, float, float]:
         """Points in the outline's axes with the long axis first: (u, w, long, short half)."""
         dx, dy = _offsets(points, self.centre)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import enum
 import math
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -54,6 +54,15 @@ class GraphNode:
 
 def waypoint_name(t: int) -> str:
     return f"w{t}"
+
+
+def _displacements(t: int, coords: Mapping[str, XY]) -> Iterator[tuple[int, XY, XY]]:
+    """(s, w_{s-2}, w_{s-1}) for s = 2..t while both are solved: the travel before stage t."""
+    for s in range(2, t + 1):
+        a, b = coords.get(waypoint_name(s - 2)), coords.get(waypoint_name(s - 1))
+        if a is None or b is None:
+            return
+        yield s, a, b
 
 
 def object_name(t: int, j: int) -> str:
@@ -113,10 +122,7 @@ class GraphConstraint:
         stage's heading.
         """
         heading = start_yaw_rad
-        for s in range(2, t + 1):
-            a, b = coords.get(waypoint_name(s - 2)), coords.get(waypoint_name(s - 1))
-            if a is None or b is None:
-                break
+        for s, a, b in _displacements(t, coords):
             passage = self._through_object(s - 1, coords)
             if passage is not None and math.dist(a, passage) > _MIN_DISPLACEMENT_M:
                 b = passage
@@ -137,10 +143,7 @@ class GraphConstraint:
         displacement w_{s-1} -> w_s before stage t (as reference_heading_rad walks them),
         w0 when none has moved yet; None when w0 is not solved."""
         start = coords.get(waypoint_name(0))
-        for s in range(2, t + 1):
-            a, b = coords.get(waypoint_name(s - 2)), coords.get(waypoint_name(s - 1))
-            if a is None or b is None:
-                break
+        for _, a, b in _displacements(t, coords):
             if math.hypot(b[0] - a[0], b[1] - a[1]) > _MIN_DISPLACEMENT_M:
                 start = a
         return start

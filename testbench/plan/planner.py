@@ -132,11 +132,9 @@ def room_candidates(layout: Layout) -> list[ObjectCandidate]:
     rectangles (the search range reaches a room's near side)."""
     out = []
     for room in layout.rooms:
-        cx = 0.5 * (room.min_xy[0] + room.max_xy[0])
-        cy = 0.5 * (room.min_xy[1] + room.max_xy[1])
-        half = (0.5 * (room.max_xy[0] - room.min_xy[0]), 0.5 * (room.max_xy[1] - room.min_xy[1]))
+        rect = Outline.from_box(room.min_xy[0], room.max_xy[0], room.min_xy[1], room.max_xy[1])
         name = room.name.replace("_", " ")
-        out.append(ObjectCandidate((cx, cy), name, 1.0, 1, room.name, Outline((cx, cy), half)))
+        out.append(ObjectCandidate(rect.centre, name, 1.0, 1, room.name, rect))
     return out
 
 
