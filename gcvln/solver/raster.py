@@ -4,12 +4,14 @@ The lattice runs through the waypoint's parent with spacing `grid_m` (5 cm by de
 cut to r_max and to the constraints' bounding boxes. Coarse to fine: the lattice with spacing
 `coarse_factor * grid_m` is scored first; each of the k rounds takes its best admissible
 point (at least L from the solutions already taken) and refines it on the fine lattice in a
-window of +-`coarse_factor` fine cells. When the coarse lattice holds no admissible point
-(a feasible region thinner than its spacing, or one that reachability cuts away), the fine
-lattice is scored around the coarse points that an exact slack bound cannot rule out, so
-"infeasible" is always decided at the fine resolution, and cheaply when the constraints
-themselves have no common point. coarse_factor=1 is the exhaustive
-search (P1 exact on the fine lattice). `RandomFeasibleSolver` (random_solver ablation) draws
+window of +-`coarse_factor` fine cells; while the window's best lies on its edge (the
+objective still rising outward, as along a feasible strip thinner than the coarse spacing)
+the window moves to it, at most `MAX_CLIMB_STEPS` times. When the coarse lattice holds no
+admissible point (a feasible region thinner than its spacing, or one that reachability cuts
+away), the fine lattice is scored around the coarse points that an exact slack bound cannot
+rule out, so "infeasible" is always decided at the fine resolution, and cheaply when the
+constraints themselves have no common point. coarse_factor=1 is the exhaustive search (P1
+exact on the fine lattice). `RandomFeasibleSolver` (random_solver ablation) draws
 uniformly among the fine lattice's admissible points.
 """
 
@@ -23,6 +25,7 @@ from gcvln.solver.problem import WaypointProblem, WaypointSolution
 from gcvln.types import FloatArray
 
 Scored = tuple[FloatArray, FloatArray, FloatArray]
+MAX_CLIMB_STEPS = 12
 
 
 def _feasible(problem: WaypointProblem, pts: FloatArray, taken: list[XY]) -> Scored:
@@ -115,17 +118,35 @@ class RasterSolver:
         while len(out) < problem.max_solutions and alive.any():
             idx = np.flatnonzero(alive)
             i = int(idx[np.argmax(objective[idx])])
-            window = _window(problem, pts[i], self.coarse_factor)
-            fine = _feasible(problem, window, taken)
-            if fine[0].shape[0] == 0:  # cannot happen unless reachability is not a pure map
+            best = self._climb(problem, pts[i], taken)
+            if best is None:  # cannot happen unless reachability is not a pure map
                 alive[i] = False
                 continue
-            best = _solution(fine, int(np.argmax(fine[1])))
             out.append(best)
             taken.append(best.xy)
             alive &= _far_from(pts, best.xy, problem.exclusion_radius_m)
         # Refinement can lift a later round above an earlier one; pairwise L still holds.
         return sorted(out, key=lambda s: -s.objective)
+
+    def _climb(
+        self, problem: WaypointProblem, centre: FloatArray, taken: list[XY]
+    ) -> WaypointSolution | None:
+        """The best admissible fine point in the window around `centre` (a lattice point);
+        while it lies on the window's edge and improves, the window is recentred on it."""
+        half_m = self.coarse_factor * problem.grid_m
+        best: WaypointSolution | None = None
+        for _ in range(MAX_CLIMB_STEPS):
+            fine = _feasible(problem, _window(problem, centre, self.coarse_factor), taken)
+            if fine[0].shape[0] == 0:
+                break
+            i = int(np.argmax(fine[1]))
+            if best is not None and fine[1][i] <= best.objective:
+                break
+            best = _solution(fine, i)
+            if np.max(np.abs(fine[0][i] - centre)) < half_m - 1e-9:
+                break  # an interior maximum of the window
+            centre = fine[0][i]
+        return best
 
 
 class RandomFeasibleSolver:

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from gcvln.config import Ablation, AgentConfig
@@ -138,6 +138,9 @@ def test_a_thin_feasible_region_is_found_at_the_fine_resolution() -> None:
     st.floats(0.5, 3.0),
     st.sampled_from([1, 2, 3, 4]),
 )
+# A feasible strip thinner than the coarse spacing with one coarse point on it, the optimum
+# two windows along the strip.
+@example(2.75, 1.5, 2.75, 2.25, 3)
 def test_random_problems_raster_solutions_are_valid(
     ox: float, oy: float, ref: float, d: float, n: int
 ) -> None:
