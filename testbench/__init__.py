@@ -6,19 +6,21 @@ same objects the CLI writes (imported lazily so `import testbench` stays light).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 __version__ = "0.1.0"
 
 
-def run(path: str, **overrides: Any) -> Any:
+def run(path: str | Path, **overrides: Any) -> Any:
     """Run one scenario file; see testbench.runner.api.run."""
     from testbench.runner.api import run as _run
 
     return _run(path, **overrides)
 
 
-def suite(paths: Any, **options: Any) -> Any:
+def suite(paths: Sequence[str | Path], **options: Any) -> Any:
     """Run scenarios in worker processes; see testbench.runner.api.suite."""
     from testbench.runner.api import suite as _suite
 

@@ -68,7 +68,7 @@ class Episode:
     events: list[dict] = field(default_factory=list)
 
 
-def run(agent, boxes: list[Box], max_steps: int, start: Pose2D | None = None) -> Episode:  # type: ignore[no-untyped-def]
+def run(agent, boxes: list[Box], max_steps: int, start: Pose2D | None = None) -> Episode:
     """Step the agent until it stops or max_steps; integrate its twists exactly."""
     pose = start or Pose2D()
     dt = 1.0 / CONTROL_HZ

@@ -140,7 +140,7 @@ class _FlakyDetector(SegDetector):
         super().__init__(labels)
         self.calls = 0
 
-    def detect(self, frame, prompts):  # type: ignore[no-untyped-def]
+    def detect(self, frame, prompts):
         self.calls += 1
         if self.calls % 2 == 0:
             raise PerceptionError("detector server answered 503")
@@ -164,7 +164,7 @@ def test_a_failing_detector_frame_loses_its_detections_not_the_run(
 class _DeadDetector(SegDetector):
     """A detection server that stopped answering for good."""
 
-    def detect(self, frame, prompts):  # type: ignore[no-untyped-def]
+    def detect(self, frame, prompts):
         raise PerceptionError("detector server answered 503")
 
 

@@ -27,7 +27,7 @@ def test_path_length_of_an_l_shape() -> None:
 
 
 def test_resample_every_quarter_metre_keeps_both_ends() -> None:
-    pts = resample_path([[0, 0], [1, 0], [1, 0.6]])
+    pts = resample_path(np.array([[0, 0], [1, 0], [1, 0.6]]))
     assert len(pts) == 8  # 0, .25, ..., 1.5, and the end at 1.6
     assert np.allclose(pts[0], [0, 0]) and np.allclose(pts[-1], [1, 0.6])
     assert np.allclose(pts[4], [1.0, 0.0])
