@@ -9,6 +9,7 @@ changes the next stage's direction). The grammar and its limits: docs/decomposer
 
 from __future__ import annotations
 
+import logging
 import re
 from dataclasses import dataclass, field
 
@@ -16,6 +17,8 @@ from gcvln.errors import InstructionError
 from gcvln.instruction import lexicon as lx
 from gcvln.instruction.base import MAX_INSTRUCTION_CHARS
 from gcvln.instruction.graph import Direction, InstructionGraph, ObjectRef, Relation, Stage
+
+log = logging.getLogger(__name__)
 
 _TOKEN = re.compile(r"\d+(?:st|nd|rd|th)\b|\d+(?:\.\d+)?|[a-z]+(?:'[a-z]+)?|[.!?;,]")
 _NUMBER = re.compile(r"^\d+(?:\.\d+)?$")
@@ -921,6 +924,13 @@ def _fold(clauses: list[_Clause]) -> list[_Draft]:
         for node in pending_front:
             node.relation = node.relation or Relation.FRONT
         drafts[-1].nodes.extend(pending_front)
+    if drafts and (pending_turn is not None or pending_unknown_turn):
+        turn = "" if pending_turn is None else f" ({pending_turn:+.0f} deg)"
+        log.warning(
+            "the instruction ends with a turn%s and no movement after it: waypoints are "
+            "positions, so the final turn is left out",
+            turn,
+        )
     return drafts
 
 

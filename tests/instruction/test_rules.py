@@ -445,3 +445,16 @@ def test_a_passage_on_one_side_keeps_the_passage_and_sets_the_direction(
 )
 def test_far_end_of_an_object_lies_beyond_it(text: str, name: str, relation: Relation) -> None:
     assert nodes(text) == [(name, relation)]
+
+
+def test_a_final_turn_without_movement_is_left_out_with_a_warning(
+    caplog: pytest.LogCaptureFixture,
+) -> None:
+    with caplog.at_level("WARNING", logger="gcvln.instruction.rules"):
+        g = graph("Walk to the sofa. Then turn around.")
+    assert [n.name for s in g.stages for n in s.nodes] == ["sofa"]
+    assert "ends with a turn (+180 deg)" in caplog.text
+    caplog.clear()
+    with caplog.at_level("WARNING", logger="gcvln.instruction.rules"):
+        graph("Turn around and walk to the sofa.")
+    assert "ends with a turn" not in caplog.text
