@@ -199,6 +199,29 @@ def format_table(results: dict[str, dict[str, Any]], mode: str) -> str:
     return "\n".join(lines)
 
 
+def lost_by_ablation(rows_by_name: dict[str, list[dict[str, Any]]]) -> str:
+    """Per ablation, the scenarios it fails on more seeds than the full approach does."""
+    full = rows_by_name.get("none")
+    if not full:
+        return ""
+
+    def failures(rows: Sequence[dict[str, Any]]) -> dict[str, int]:
+        out: dict[str, int] = {}
+        for r in rows:
+            out[r["scenario"]] = out.get(r["scenario"], 0) + (not r["success"])
+        return out
+
+    base = failures(full)
+    lines = ["", "scenarios an ablation fails on more seeds than the full approach (seeds failed):"]
+    for name, rows in rows_by_name.items():
+        if name == "none":
+            continue
+        worse = sorted((s, n) for s, n in failures(rows).items() if n > base.get(s, 0))
+        listed = ", ".join(f"{s} ({n})" for s, n in worse) or "none"
+        lines.append(f"  {name}: {listed}")
+    return "\n".join(lines)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--mode", choices=("plan", "drive"), default="plan")
@@ -207,6 +230,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--scenarios", type=Path, default=REPO / "scenarios")
     parser.add_argument("--out", type=Path, default=REPO / "runs" / "ablations")
     parser.add_argument("--ablations", nargs="*", default=[a.value for a in Ablation])
+    parser.add_argument(
+        "--reuse",
+        action="store_true",
+        help="take a row's runs from --out when an earlier call stored them (runs a long table "
+        "in parts)",
+    )
     args = parser.parse_args(argv)
     files = scenario_files(args.scenarios)
     print(
@@ -214,21 +243,26 @@ def main(argv: Sequence[str] | None = None) -> int:
         file=sys.stderr,
     )
     results: dict[str, dict[str, Any]] = {}
+    rows_by_name: dict[str, list[dict[str, Any]]] = {}
     args.out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     for name in args.ablations:
         t = time.perf_counter()
-        if args.mode == "plan":
+        stored = args.out / f"{args.mode}-{name}.json"
+        if args.reuse and stored.exists():
+            rows = json.loads(stored.read_text())
+        elif args.mode == "plan":
             rows = plan_rows(files, name, args.seeds)
         else:
             rows = drive_rows(files, name, args.seeds, args.workers, args.out)
         results[name] = aggregate(rows)
-        (args.out / f"{args.mode}-{name}.json").write_text(json.dumps(rows, indent=1, default=str))
+        rows_by_name[name] = rows
+        stored.write_text(json.dumps(rows, indent=1, default=str))
         print(
             f"  {name}: SR {results[name]['success']:.2f} ({time.perf_counter() - t:.0f} s)",
             file=sys.stderr,
         )
-    table = format_table(results, args.mode)
+    table = format_table(results, args.mode) + lost_by_ablation(rows_by_name)
     (args.out / f"table-{args.mode}.txt").write_text(table + "\n")
     print(table)
     print(f"\n{time.perf_counter() - t0:.0f} s; rows in {args.out}", file=sys.stderr)
