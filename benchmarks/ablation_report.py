@@ -131,6 +131,15 @@ def drive_rows(
 ) -> list[dict[str, Any]]:
     from testbench.runner.suite import run_suite
 
+    def progress(done: int, total: int, row: dict[str, Any]) -> None:
+        outcome = "ok" if row.get("success") else f"fail ({row.get('stop_reason')})"
+        print(
+            f"  [{ablation} {done}/{total}] {row.get('scenario')} seed {row.get('seed')}: "
+            f"{outcome}",
+            file=sys.stderr,
+            flush=True,
+        )
+
     summary = run_suite(
         list(files),
         out / ablation,
@@ -138,6 +147,7 @@ def drive_rows(
         seeds=seeds,
         overrides=[f"agent.ablation={ablation}"],
         record=False,
+        progress=progress,
     )
     return summary.runs
 
@@ -202,7 +212,7 @@ def format_table(results: dict[str, dict[str, Any]], mode: str) -> str:
 def lost_by_ablation(rows_by_name: dict[str, list[dict[str, Any]]]) -> str:
     """Per ablation, the scenarios it fails on more seeds than the full approach does."""
     full = rows_by_name.get("none")
-    if not full:
+    if not full or len(rows_by_name) < 2:
         return ""
 
     def failures(rows: Sequence[dict[str, Any]]) -> dict[str, int]:
