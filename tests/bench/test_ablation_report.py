@@ -2,23 +2,18 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
 from pathlib import Path
 from typing import Any
 
 import pytest
 
-REPORT = Path(__file__).resolve().parents[2] / "benchmarks" / "ablation_report.py"
-SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
+from tests.benchmark_scripts import load_benchmark
+from tests.conftest import SCENARIOS_DIR
 
 
 def _report() -> Any:
-    spec = importlib.util.spec_from_file_location("ablation_report", REPORT)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_benchmark("ablation_report")
 
 
 def _row(scenario: str, seed: int, success: bool, ne: float | None = 1.0) -> dict[str, Any]:
@@ -88,6 +83,6 @@ def test_reuse_takes_stored_rows(tmp_path: Path, capsys: pytest.CaptureFixture[s
 
 
 def test_library_files_are_those_meant_to_reach_their_goal() -> None:
-    files = {p.stem for p in _report().scenario_files(SCENARIOS)}
+    files = {p.stem for p in _report().scenario_files(SCENARIOS_DIR)}
     assert "hall" in files and "bathroom_go_to" in files  # expect success; a known failure
     assert "living_room_no_piano" not in files  # expects search_bound

@@ -2,23 +2,17 @@
 
 from __future__ import annotations
 
-import importlib.util
 from pathlib import Path
 from typing import Any
 
 import pytest
 
 from testbench.bench import figures_decompose
-
-REPORT = Path(__file__).resolve().parents[2] / "benchmarks" / "decomposer_report.py"
+from tests.benchmark_scripts import load_benchmark
 
 
 def _report_module() -> Any:
-    spec = importlib.util.spec_from_file_location("decomposer_report", REPORT)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_benchmark("decomposer_report")
 
 
 @pytest.mark.slow
