@@ -19,6 +19,7 @@ import json
 import math
 import sys
 import time
+from collections import Counter
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -215,18 +216,15 @@ def lost_by_ablation(rows_by_name: dict[str, list[dict[str, Any]]]) -> str:
     if not full or len(rows_by_name) < 2:
         return ""
 
-    def failures(rows: Sequence[dict[str, Any]]) -> dict[str, int]:
-        out: dict[str, int] = {}
-        for r in rows:
-            out[r["scenario"]] = out.get(r["scenario"], 0) + (not r["success"])
-        return out
+    def failures(rows: Sequence[dict[str, Any]]) -> Counter[str]:
+        return Counter(r["scenario"] for r in rows if not r["success"])
 
     base = failures(full)
     lines = ["", "scenarios an ablation fails on more seeds than the full approach (seeds failed):"]
     for name, rows in rows_by_name.items():
         if name == "none":
             continue
-        worse = sorted((s, n) for s, n in failures(rows).items() if n > base.get(s, 0))
+        worse = sorted((s, n) for s, n in failures(rows).items() if n > base[s])
         listed = ", ".join(f"{s} ({n})" for s, n in worse) or "none"
         lines.append(f"  {name}: {listed}")
     return "\n".join(lines)
@@ -261,13 +259,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         stored = args.out / f"{args.mode}-{name}.json"
         if args.reuse and stored.exists():
             rows = json.loads(stored.read_text())
-        elif args.mode == "plan":
-            rows = plan_rows(files, name, args.seeds)
         else:
-            rows = drive_rows(files, name, args.seeds, args.workers, args.out)
+            if args.mode == "plan":
+                rows = plan_rows(files, name, args.seeds)
+            else:
+                rows = drive_rows(files, name, args.seeds, args.workers, args.out)
+            stored.write_text(json.dumps(rows, indent=1, default=str))
         results[name] = aggregate(rows)
         rows_by_name[name] = rows
-        stored.write_text(json.dumps(rows, indent=1, default=str))
         print(
             f"  {name}: SR {results[name]['success']:.2f} ({time.perf_counter() - t:.0f} s)",
             file=sys.stderr,
