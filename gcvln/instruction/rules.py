@@ -22,6 +22,8 @@ log = logging.getLogger(__name__)
 
 _TOKEN = re.compile(r"\d+(?:st|nd|rd|th)\b|\d+(?:\.\d+)?|[a-z]+(?:'[a-z]+)?|[.!?;,]")
 _NUMBER = re.compile(r"^\d+(?:\.\d+)?$")
+# words that say an amount comes on top of what was walked: "2 more metres", "a further 3 m"
+_MORE_WORDS = frozenset({"more", "extra", "additional", "further"})
 _SENTENCE_END = {".", "!", "?", ";"}
 _CONDITION_STARTS = {"once", "when", "whenever", "as", "after", "before", "where"}
 _ALL_VERBS = {**lx.MOVE_FORMS, **lx.TURN_FORMS, **lx.STOP_FORMS, **lx.TASK_FORMS}
@@ -753,10 +755,18 @@ def _distance_at(t: list[str], i: int) -> tuple[float | None, int]:
     n = len(t)
     if i > 0 and t[i - 1] in ("the", "these", "those", "your", "this", "that"):
         return None, i
+    start = i
+    # "another 2 metres", "a further 3 metres", "an extra two meters": the amount follows
+    if t[i] in ("a", "an") and i + 1 < n and t[i + 1] in _MORE_WORDS:
+        i += 2
+    elif t[i] in _MORE_WORDS or t[i] == "another":
+        i += 1
+    if i >= n:
+        return None, start
     value, j = _number_at(t, i)
     w = t[i]
     if value is None:
-        return None, i
+        return None, start
     if not _NUMBER.match(w):
         if w in ("a", "an") and j < n and t[j] in ("few", "couple", "half"):
             value = lx.NUMBER_WORDS[t[j]]
@@ -765,16 +775,21 @@ def _distance_at(t: list[str], i: int) -> tuple[float | None, int]:
             j += 1
         if j < n and t[j] == "of" and t[j - 1] in ("couple", "few"):
             j += 1
-        if j < n and t[j] in ("more", "or", "extra", "big", "small", "large"):
+        if j < n and t[j] in ("or", "big", "small", "large"):
             j += 1
+    if j < n and t[j] in _MORE_WORDS:
+        j += 1
     if j < n and t[j] == "and" and j + 2 < n and t[j + 1] == "a" and t[j + 2] == "half":
         value += 0.5
         j += 3
     if j < n and t[j] in lx.UNIT_TO_M:
         metres = value * lx.UNIT_TO_M[t[j]]
+        j += 1
+        if j < n and t[j] in _MORE_WORDS:  # "2 metres more"
+            j += 1
         if 0.0 < metres <= 500.0:
-            return round(metres, 3), j + 1
-    return None, i
+            return round(metres, 3), j
+    return None, start
 
 
 def _number_at(t: list[str], i: int) -> tuple[float | None, int]:

@@ -116,6 +116,31 @@ def test_distances_in_metres(text: str, metres: float) -> None:
     assert g.stages[0].distance_m == pytest.approx(metres, abs=1e-3)
 
 
+@pytest.mark.parametrize(
+    "text",
+    [
+        "Walk another 2 metres.",
+        "Walk 2 more metres.",
+        "Walk two more meters.",
+        "Walk a further 2 metres.",
+        "Walk an extra 2 metres.",
+        "Walk 2 metres more and stop.",
+        "Walk 2 additional meters.",
+    ],
+)
+def test_an_amount_on_top_keeps_its_distance(text: str) -> None:
+    assert graph(text).stages[0].distance_m == pytest.approx(2.0)
+
+
+def test_a_second_stage_keeps_its_added_distance() -> None:
+    g = graph("walk 3 meters forward, then turn right and walk 2 more metres")
+    assert [s.distance_m for s in g.stages] == [pytest.approx(3.0), pytest.approx(2.0)]
+
+
+def test_further_without_an_amount_is_no_distance() -> None:
+    assert graph("Walk further down the hall and stop at the door.").stages[0].distance_m is None
+
+
 def test_the_steps_are_an_object_not_a_distance() -> None:
     g = graph("Go down the steps and wait.")
     assert g.stages[0].distance_m is None
