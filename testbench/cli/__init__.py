@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import logging
+import os
 import pkgutil
 import sys
 from collections.abc import Sequence
@@ -18,6 +19,7 @@ from testbench import __version__
 from testbench.errors import TestbenchError
 
 LOG_LEVELS = ("debug", "info", "warning", "error")
+EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE
 
 
 def _command_modules() -> list[ModuleType]:
@@ -56,7 +58,7 @@ def build_parser() -> argparse.ArgumentParser:
             module.NAME, help=module.HELP, description=module.HELP, parents=[parent]
         )
         module.add_arguments(command)
-        command.set_defaults(_run=module.run)
+        command.set_defaults(_run=module.run, _parser=command)
     return parser
 
 
@@ -69,8 +71,23 @@ def configure_logging(level_name: str) -> None:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    try:
+        return _main(argv)
+    except BrokenPipeError:
+        # the reader went away (`testbench schema | head`): say nothing more, exit as the shell
+        # does for a pipe closed under a writer
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return EXIT_BROKEN_PIPE
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, unknown = parser.parse_known_args(argv)
+    if unknown:
+        # reported by the subcommand's parser, so the usage shown is the command's own
+        own = getattr(args, "_parser", parser)
+        own.error(f"unrecognized arguments: {' '.join(unknown)}")
     configure_logging(getattr(args, "log_level", "warning"))
     if not getattr(args, "_run", None):
         parser.print_help()
