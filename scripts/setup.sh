@@ -21,6 +21,9 @@ PYTHON="${PYTHON:-python3}"
 if [ ! -x .venv/bin/python ]; then
   "$PYTHON" -m venv .venv
 fi
+echo "updating pip in .venv"
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q -e ".[dev,llm${EXTRAS:+,$EXTRAS}]"
+echo "installing the project and its Python packages into .venv (extras: dev,llm${EXTRAS:+,$EXTRAS}; a few minutes on a fresh machine)"
+# the build backend warns about flat-layout editable installs on every run; nothing to act on
+PYTHONWARNINGS=ignore .venv/bin/python -m pip install -q --progress-bar off -e ".[dev,llm${EXTRAS:+,$EXTRAS}]"
 echo "ready: .venv/bin/testbench --version -> $(.venv/bin/testbench --version)"
