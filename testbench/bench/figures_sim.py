@@ -6,6 +6,9 @@ load on the machine) for scenarios/hall.yaml with the camera at 5 Hz,
 proportional holonomic controller at 20 Hz (30 simulated s; 10 s with --quick).
 render_fps_WxH: camera frames per wall second (TinyRenderer) from the hall's start pose.
 peak_rss_mb_episode: peak resident memory of a fresh process that runs one such episode.
+sim_rtf_agent: the same ratio for the flagship as a user runs it (`testbench run
+scenarios/hall.yaml --no-record`, the GC-VLN agent, to the end of the episode); wall time from
+the episode's start to its end (sim_rtf_agent_cpu: per CPU second), picture and start-up left out.
 `python -m testbench.bench.figures_sim [--sim-s S]` runs one episode and prints its figures.
 """
 
@@ -139,10 +142,34 @@ def peak_rss_mb_episode(sim_s: float) -> float:
     return float(json.loads(out.stdout.strip().splitlines()[-1])["peak_rss_mb"])
 
 
+def agent_episode() -> dict[str, float]:
+    """The flagship with the GC-VLN agent, unrecorded, in this process: its timing."""
+    import tempfile
+
+    from testbench.runner.api import run
+
+    with tempfile.TemporaryDirectory() as out:
+        cpu0 = time.process_time()
+        result = run(HALL, record=False, out_dir=out)
+        cpu_s = time.process_time() - cpu0
+    return {
+        "sim_s": float(result.sim_time_s),
+        "wall_s": float(result.wall_time_s),
+        "cpu_s": cpu_s,
+        "success": bool(result.success),
+    }
+
+
 def measure(quick: bool) -> dict[str, Any]:
     sim_s = 10.0 if quick else 30.0
     episode = run_episode(sim_s)
+    agent = agent_episode()
     return {
+        "sim_rtf_agent": round(agent["sim_s"] / agent["wall_s"], 2),
+        # CPU time of the whole call (the picture included): a lower bound on an idle core's rate
+        "sim_rtf_agent_cpu": round(agent["sim_s"] / agent["cpu_s"], 2),
+        "sim_agent_episode_sim_s": round(agent["sim_s"], 2),
+        "sim_agent_episode_success": agent["success"],
         "sim_rtf": round(episode["sim_s"] / episode["wall_s"], 2),
         # Simulated seconds per CPU second of this process: what sim_rtf is on an idle core.
         "sim_rtf_cpu": round(episode["sim_s"] / episode["cpu_s"], 2),
