@@ -13,4 +13,5 @@ def test_agent_episode_is_the_flagship_run_to_its_end() -> None:
     # the flagship ends at its goal after about 55 simulated seconds (result.json's sim_time_s)
     assert agent["success"] is True
     assert 30.0 < agent["sim_s"] < 120.0
-    assert 0.0 < agent["wall_s"] and 0.0 < agent["cpu_s"]
+    assert agent["wall_s"] > 0.0
+    assert agent["cpu_s"] > 0.0
