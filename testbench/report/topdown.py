@@ -22,12 +22,13 @@ from matplotlib.patches import Circle, FancyArrowPatch, Patch, Polygon, Rectangl
 
 from gcvln.types import Pose2D
 from testbench.report.style import COLORS, lighten
+from testbench.world.assets import Shape
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
     from testbench.runner.recording_messages import PlanSnapshot
-    from testbench.world.layout import Layout
+    from testbench.world.layout import Layout, PlacedObject
 
 XY = tuple[float, float]
 
@@ -59,7 +60,8 @@ class TopdownData:
     reference_xy: npt.NDArray[np.float64] | None = None
     path_xy: npt.NDArray[np.float64] | None = None
     plan: PlanSnapshot | None = None
-    collisions_xy: Sequence[XY] = ()
+    collisions_xy: Sequence[XY] = ()  # where each collision began (base_link, world frame)
+    collision_names: Sequence[str] = ()  # what each one hit, same order ("" unknown)
     outcome: Outcome | None = None
     instruction: str = ""
     robot_radius_m: float = 0.37
@@ -108,8 +110,7 @@ def draw_topdown(data: TopdownData, out_path: Path | str, *, dpi: int = 110) -> 
         _draw_path(ax, np.asarray(data.path_xy), data)
     if data.plan is not None:
         _draw_plan(ax, data.plan)
-    for cx, cy in data.collisions_xy:
-        ax.plot([cx], [cy], marker="x", ms=9, mew=2.4, color=COLORS["collision"], zorder=15)
+    _draw_collisions(ax, data)
     if data.start is not None:
         _draw_start(ax, data.start, data.robot_radius_m)
 
@@ -136,12 +137,16 @@ def _extent(data: TopdownData) -> tuple[float, float, float, float]:
         points.append(np.array([g - r, g + r]))
     if data.start is not None:
         points.append(np.array([[data.start.x, data.start.y]]))
-    if data.plan is not None:
+    if data.plan is not None and data.layout is None:
+        # with a building, its walls bound the picture: constraint regions reach past them
+        # (they are unbounded sets cut by the solver's range) and are clipped at the axes
         pts = [w.xy for w in data.plan.waypoints] + [
             p for r in data.plan.regions for p in r.polygon_xy
         ]
         if pts:
             points.append(np.array(pts, dtype=float))
+    elif data.plan is not None and data.plan.waypoints:
+        points.append(np.array([w.xy for w in data.plan.waypoints], dtype=float))
     if not points:
         return (-1.0, 1.0, -1.0, 1.0)
     allp = np.concatenate(points)
@@ -235,6 +240,7 @@ def _draw_layout(ax: Axes, layout: Layout) -> None:
                 zorder=3,
             )
         )
+        _draw_front(ax, obj)
         # Auto-named instances (sofa_1) already say their class; custom ids get both.
         label = obj.name if obj.name.startswith(obj.class_name) else f"{obj.class_name}\n{obj.name}"
         ax.text(
@@ -248,6 +254,49 @@ def _draw_layout(ax: Axes, layout: Layout) -> None:
             zorder=11,
             bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.7},
         )
+
+
+# shapes whose facing says nothing (round, a doorway, a table usable from any side)
+_NO_FRONT = frozenset({Shape.CYLINDER, Shape.DOOR_FRAME, Shape.TABLE_WITH_LEGS})
+
+
+def _draw_collisions(ax: Axes, data: TopdownData) -> None:
+    names = list(data.collision_names)
+    for i, (cx, cy) in enumerate(data.collisions_xy):
+        ax.plot([cx], [cy], marker="x", ms=10, mew=2.6, color=COLORS["collision"], zorder=15)
+        name = names[i] if i < len(names) else ""
+        if name:
+            ax.annotate(
+                f"hit {name}",
+                (cx, cy),
+                xytext=(7, -11),
+                textcoords="offset points",
+                fontsize=7,
+                color=COLORS["collision"],
+                zorder=15,
+                bbox={"boxstyle": "round,pad=0.1", "fc": "white", "ec": "none", "alpha": 0.75},
+            )
+
+
+def _draw_front(ax: Axes, obj: PlacedObject) -> None:
+    """A short tick from the middle of the object's front edge (local +y, yaw + 90 degrees)."""
+    if obj.shape in _NO_FRONT or (obj.shape is Shape.FLAT and obj.base_z_m < 0.05):
+        return
+    nx, ny = -math.sin(obj.yaw_rad), math.cos(obj.yaw_rad)
+    half_depth = obj.size_m[1] / 2.0
+    x0, y0 = obj.centre_xy[0] + nx * half_depth, obj.centre_xy[1] + ny * half_depth
+    tick = min(0.3, max(0.15, 0.5 * half_depth))
+    ax.add_patch(
+        FancyArrowPatch(
+            (x0, y0),
+            (x0 + nx * tick, y0 + ny * tick),
+            arrowstyle="-|>",
+            mutation_scale=8,
+            color=lighten(tuple(float(c) for c in obj.color_rgb), -0.5),
+            lw=1.2,
+            zorder=4,
+        )
+    )
 
 
 def _draw_goal(ax: Axes, data: TopdownData) -> None:
@@ -319,8 +368,9 @@ def _draw_path(ax: Axes, path: npt.NDArray[np.float64], data: TopdownData) -> No
     ax.annotate(
         f"end: {reason}" if reason else "end",
         (fx, fy),
-        xytext=(10, -14),
+        xytext=(-12, -18),  # below-left: waypoint names sit above-right of their marker
         textcoords="offset points",
+        ha="right",
         fontsize=8.5,
         color=color,
         weight="bold",

@@ -52,8 +52,9 @@ class EpisodeRecording:
         self._samples += 1
         self._last = true_pose
         while self._collisions < sim.collisions:
+            _, hit_pose, other = sim.collision(self._collisions)
             self._collisions += 1
-            rec.record_collision(t_s, at=true_pose)
+            rec.record_collision(t_s, at=hit_pose, other=other)
         frames = self.base.drain_frames()
         if frames:
             rec.record_base_frames(frames)
@@ -173,7 +174,8 @@ class ArtefactWriter:
             reference_xy=np.asarray(ctx.reference_path_xy, dtype=float),
             path_xy=np.asarray(trace.path_xy, dtype=float),
             plan=plan,
-            collisions_xy=(),
+            collisions_xy=[(x, y) for x, y, _ in trace.collisions],
+            collision_names=[name for _, _, name in trace.collisions],
             outcome=Outcome(
                 success=result.success,
                 ne=result.ne if np.isfinite(result.ne) else None,

@@ -68,6 +68,8 @@ class EpisodeTrace:
     stop_reason: str = "stopped"
     fault: str | None = None
     agent_stopped: bool = False
+    # one (world x, y, what was hit) per counted collision, where the contact began
+    collisions: list[tuple[float, float, str]] = field(default_factory=list)
 
 
 def run_episode(
@@ -112,6 +114,9 @@ def run_episode(
     finally:
         sim_time_s = sim.now_s()
         collisions = sim.collisions
+        for index in range(collisions):
+            _, hit_pose, other = sim.collision(index)
+            trace.collisions.append((hit_pose.x, hit_pose.y, other))
         sim.close()
     wall_time_s = time.perf_counter() - wall_start
     result = episode_result(

@@ -75,6 +75,7 @@ class Recording:
     message_counts: dict[str, int] = field(default_factory=dict)
     schema_names: dict[str, str] = field(default_factory=dict)
     complete: bool = True  # False when the file ended early (a crashed run)
+    collision_names: tuple[str, ...] = ()  # what each located collision hit ("" unknown)
 
     @property
     def path_xy(self) -> FloatArray:
@@ -171,6 +172,7 @@ def read_recording(path: Path | str) -> Recording:
     poses: list[PoseSample] = []
     collisions: list[float] = []
     collision_xy: list[tuple[float, float]] = []
+    collision_names: list[str] = []
     plans: list[tuple[float, PlanSnapshot]] = []
     stop: dict[str, Any] | None = None
     complete = True
@@ -187,6 +189,7 @@ def read_recording(path: Path | str) -> Recording:
                         collisions.append(float(body["t_s"]))
                         if "x" in body and "y" in body:
                             collision_xy.append((float(body["x"]), float(body["y"])))
+                            collision_names.append(str(body.get("other", "")))
                     elif topic == TOPIC_EVAL_PLAN:
                         body = json.loads(record.data)
                         plans.append((float(body["t_s"]), PlanSnapshot.from_json_dict(body)))
@@ -237,6 +240,7 @@ def read_recording(path: Path | str) -> Recording:
         message_counts=counts,
         schema_names={topic: schemas.get(schema_id, "") for topic, schema_id in channels.values()},
         complete=complete,
+        collision_names=tuple(collision_names),
     )
 
 
@@ -446,6 +450,7 @@ def topdown_data(recording: Recording, truth: EpisodeTruth, metrics: EpisodeMetr
         path_xy=recording.path_xy,
         plan=recording.final_plan(),
         collisions_xy=recording.collision_xy,
+        collision_names=recording.collision_names,
         outcome=Outcome(
             success=metrics.success,
             ne=_finite(metrics.ne),

@@ -113,6 +113,8 @@ class SimBase:
         self._contact_bodies: frozenset[int] = frozenset()
         self._last_contact_s = -math.inf
         self._collisions = 0
+        # one entry per counted collision: (time s, world pose, bodies touched)
+        self.collision_log: list[tuple[float, Pose2D, frozenset[int]]] = []
         self.obstacle_bodies: frozenset[int] | None = None  # None: anything but the floor
 
     # -- commands -------------------------------------------------------------------------
@@ -204,6 +206,7 @@ class SimBase:
         if touching:
             if now_s - self._last_contact_s > CONTACT_RELEASE_S:
                 self._collisions += 1
+                self.collision_log.append((now_s, self._pose, frozenset(touching)))
                 log.info(
                     "collision %d at t=%.3f s with bodies %s",
                     self._collisions,

@@ -239,6 +239,12 @@ class Simulation(ClosesOnExit):
         """Contact episodes with walls, doors and objects so far."""
         return self.base.collisions
 
+    def collision(self, index: int) -> tuple[float, Pose2D, str]:
+        """The index-th counted collision: time (s), world pose of base_link, what was hit
+        (instance names, "wall" for walls, comma-separated when several)."""
+        t_s, pose, bodies = self.base.collision_log[index]
+        return t_s, pose, self.world.describe_bodies(bodies)
+
     @property
     def instances(self) -> dict[int, InstanceInfo]:
         """Instance id -> (id, class, label, name) for the segmentation's ids."""

@@ -65,6 +65,19 @@ class BuiltWorld:
         info = self.instances.get(instance_id)
         return None if info is None else (info.label, info.name)
 
+    def describe_bodies(self, bodies: frozenset[int]) -> str:
+        """What a set of bodies is, for a person: instance names, "wall" for any wall."""
+        names = set()
+        for body in bodies:
+            info = self.instances.get(self.body_instance.get(body, BACKGROUND_ID))
+            if info is not None:
+                names.add(info.name)
+            elif body in self.wall_bodies:
+                names.add("wall")
+            else:
+                names.add(f"body {body}")
+        return ", ".join(sorted(names))
+
     def instance_lut(self) -> npt.NDArray[np.int32]:
         """Array indexed by body id + 1 giving the instance id (index 0 is 'no body', -1)."""
         size = max([self.floor_body, *self.wall_bodies, *self.body_instance, 0]) + 2

@@ -76,6 +76,24 @@ def test_driving_into_a_wall_is_one_collision_and_stops() -> None:
         assert s.collisions == 2
 
 
+@pytest.mark.slow
+def test_a_collision_says_where_and_what_was_hit() -> None:
+    cabinet = {"class": "cabinet", "at": [5.0, 2.0], "size": [1.0, 1.0, 1.0], "id": "tall_cabinet"}
+    with sim(room_layout(8.0, 4.0, [cabinet]), Pose2D(2.5, 2.0, 0.0)) as s:
+        s.send(Twist(0.5, 0.0, 0.0))
+        s.run_for(6.0)
+        assert s.collisions == 1
+        t_s, pose, other = s.collision(0)
+        assert other == "tall_cabinet"
+        assert 0.0 < t_s < 6.0
+        # the contact began where the body met the cabinet's west face (x = 4.5)
+        assert pose.x == pytest.approx(4.5 - s.robot_model.geometry.body_radius_m, abs=0.08)
+    with sim(room_layout(6.0, 4.0), Pose2D(3.0, 2.0, 0.0)) as s:
+        s.send(Twist(0.5, 0.0, 0.0))
+        s.run_for(8.0)
+        assert s.collision(0)[2] == "wall"
+
+
 def test_push_moves_the_robot_and_it_recovers() -> None:
     push = {"type": "push", "start_s": 1.0, "duration_s": 0.2, "force": [0, 40, 0]}
     with sim(room_layout(20.0, 8.0), Pose2D(2, 4, 0), faults=[push]) as s:
