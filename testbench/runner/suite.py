@@ -52,6 +52,8 @@ class Summary:
     runs: list[dict[str, Any]] = field(default_factory=list)
     wall_time_s: float = 0.0
     out_dir: str = ""
+    # the same means over the runs whose scenario expects success (`expect: {success: true}`)
+    expecting_success: dict[str, Any] = field(default_factory=dict)
 
     @property
     def all_expectations_met(self) -> bool:
@@ -65,9 +67,40 @@ class Summary:
             "expectations_met": sum(
                 1 for r in self.runs if r.get("expect_met") and not r.get("error")
             ),
+            "expecting_success": self.expecting_success,
             "wall_time_s": self.wall_time_s,
             "runs": self.runs,
         }
+
+    def headline(self) -> str:
+        """One line: SR and SPL over every run, and over the runs expecting success."""
+        line = f"SR {self.sr:.2f}, SPL {self.spl:.2f} over all {len(self.runs)} runs"
+        sub = self.expecting_success
+        if sub.get("runs") and sub["runs"] != len(self.runs):
+            line += (
+                f"; SR {_fmt(sub.get('sr'))}, SPL {_fmt(sub.get('spl'))} over the {sub['runs']}"
+                " runs whose scenario expects success"
+            )
+        return line
+
+
+def expects_success(row: dict[str, Any]) -> bool:
+    """Whether the run's scenario says `expect: {success: true}`."""
+    expect = row.get("expect") or {}
+    return bool(expect.get("success") is True)
+
+
+def has_expectation(row: dict[str, Any]) -> bool:
+    return bool(row.get("expect"))
+
+
+def verdict(row: dict[str, Any]) -> str:
+    """pass, FAIL (its expectation did not hold), error, or `reported (no expect)`."""
+    if row.get("error"):
+        return "error"
+    if not has_expectation(row) and "expect" in row:
+        return "reported (no expect)"
+    return "pass" if row.get("expect_met") else "FAIL"
 
 
 def expand_paths(paths: Sequence[Path]) -> list[Path]:
@@ -145,13 +178,17 @@ def run_job(job: SuiteJob) -> dict[str, Any]:
         )
         return row
     except Exception as exc:  # one broken run must not stop the suite
+        from testbench.errors import TestbenchError
+
+        # input the run refused (exit 2 from `testbench run`) is not a crash of the software
+        how = "run refused" if isinstance(exc, TestbenchError) else "run crashed"
         return {
             "scenario": job.name,
             "seed": job.seed,
             "scenario_file": job.path,
             "out_dir": job.out_dir,
             "expect_met": False,
-            "expect_failures": [f"run crashed: {type(exc).__name__}: {exc}"],
+            "expect_failures": [f"{how}: {type(exc).__name__}: {exc}"],
             "error": traceback.format_exc(limit=8),
         }
 
@@ -209,7 +246,20 @@ def run_suite(
 
 
 def summarise(runs: list[dict[str, Any]], wall_time_s: float = 0.0) -> Summary:
-    """Means over runs (rates as fractions); NE over runs that ended somewhere reachable."""
+    """Means over runs (rates as fractions); NE over runs that ended somewhere reachable;
+    `expecting_success` the same over the runs whose scenario expects success."""
+    summary = _means(runs, wall_time_s)
+    expecting = [r for r in runs if expects_success(r)]
+    sub = _means(expecting)
+    summary.expecting_success = {
+        "runs": len(expecting),
+        "scenarios": sub.scenarios,
+        **{k: _finite(getattr(sub, k)) for k in SUMMARY_METRICS},
+    }
+    return summary
+
+
+def _means(runs: list[dict[str, Any]], wall_time_s: float = 0.0) -> Summary:
     ok = [r for r in runs if not r.get("error")]
 
     def mean(key: str, rows: list[dict[str, Any]]) -> float:
@@ -242,43 +292,61 @@ def summary_markdown(summary: Summary) -> str:
         f"NE {summary.ne:.2f} m, OSR {summary.osr:.2f}, nDTW {summary.ndtw:.2f}, "
         f"SDTW {summary.sdtw:.2f}.",
         "",
+        *_expecting_lines(summary),
         "| scenario | seed | agent | success | NE (m) | SPL | nDTW | collisions | stop | "
         "expectation |",
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for r in summary.runs:
-        if r.get("error"):
-            verdict = "ERROR: " + "; ".join(r.get("expect_failures", []))
+        outcome = verdict(r)
+        if outcome == "error":
+            text = "ERROR: " + "; ".join(r.get("expect_failures", []))
+        elif outcome == "FAIL":
+            text = "FAILED: " + "; ".join(r.get("expect_failures", []))
         else:
-            verdict = (
-                "met"
-                if r.get("expect_met")
-                else "FAILED: " + "; ".join(r.get("expect_failures", []))
-            )
+            text = "met" if outcome == "pass" else outcome
         ne = r.get("ne")
         lines.append(
             f"| {r.get('scenario')} | {r.get('seed')} | {r.get('agent', '')} | "
             f"{'yes' if r.get('success') else 'no'} | "
             f"{'-' if ne is None else f'{float(ne):.2f}'} | {float(r.get('spl') or 0):.2f} | "
             f"{float(r.get('ndtw') or 0):.2f} | {r.get('collisions', '-')} | "
-            f"{r.get('stop_reason', '-')} | {verdict} |"
+            f"{r.get('stop_reason', '-')} | {text} |"
         )
     return "\n".join(lines) + "\n"
 
 
+def _expecting_lines(summary: Summary) -> list[str]:
+    sub = summary.expecting_success
+    if not sub.get("runs") or sub["runs"] == len(summary.runs):
+        return []
+    unexpected = len(summary.runs) - sub["runs"]
+    return [
+        f"Over the {sub['runs']} runs whose scenario expects success: SR {_fmt(sub.get('sr'))}, "
+        f"SPL {_fmt(sub.get('spl'))}, NE {_fmt(sub.get('ne'))} m, OSR {_fmt(sub.get('osr'))} "
+        f"(the other {unexpected} expect something else or nothing).",
+        "",
+    ]
+
+
 def write_junit(summary: Summary, path: Path) -> None:
-    """One test case per run; failure = its expectation not met (with the reason)."""
-    failures = sum(1 for r in summary.runs if not r.get("expect_met") and not r.get("error"))
-    errors = sum(1 for r in summary.runs if r.get("error"))
+    """One test case per run; failure = its expectation not met (with the reason); a failed run
+    whose scenario has no expectation is skipped (reported, with its metrics), never a pass."""
+    outcomes = [verdict(r) for r in summary.runs]
+    reported = [
+        o == "reported (no expect)" and not r.get("success")
+        for o, r in zip(outcomes, summary.runs, strict=True)
+    ]
     suite = ET.Element(
         "testsuite",
         name="testbench scenarios",
         tests=str(len(summary.runs)),
-        failures=str(failures),
-        errors=str(errors),
+        failures=str(outcomes.count("FAIL")),
+        errors=str(outcomes.count("error")),
+        skipped=str(sum(reported)),
         time=f"{summary.wall_time_s:.3f}",
     )
-    for r in summary.runs:
+    for r, outcome, skip in zip(summary.runs, outcomes, reported, strict=True):
         case = ET.SubElement(
             suite,
             "testcase",
@@ -287,12 +355,17 @@ def write_junit(summary: Summary, path: Path) -> None:
             time=f"{float(r.get('wall_time_s') or 0.0):.3f}",
         )
         reasons = "; ".join(r.get("expect_failures", []))
-        if r.get("error"):
+        metrics = json.dumps({k: r.get(k) for k in ("success", "ne", "spl", "stop_reason")})
+        if outcome == "error":
             node = ET.SubElement(case, "error", message=reasons)
             node.text = str(r.get("error"))
-        elif not r.get("expect_met"):
+        elif outcome == "FAIL":
             node = ET.SubElement(case, "failure", message=reasons)
-            node.text = json.dumps({k: r.get(k) for k in ("ne", "spl", "stop_reason")})
+            node.text = metrics
+        elif skip:
+            node = ET.SubElement(
+                case, "skipped", message=f"no expectation; did not reach the goal: {metrics}"
+            )
         ET.SubElement(case, "system-out").text = (
             f"success={r.get('success')} ne={r.get('ne')} spl={r.get('spl')} "
             f"stop_reason={r.get('stop_reason')} out_dir={r.get('out_dir')}"
@@ -303,3 +376,7 @@ def write_junit(summary: Summary, path: Path) -> None:
 
 def _finite(value: float) -> float | None:
     return value if math.isfinite(value) else None
+
+
+def _fmt(value: float | None) -> str:
+    return "-" if value is None or not math.isfinite(value) else f"{value:.2f}"

@@ -11,7 +11,8 @@ from pathlib import Path
 import pytest
 
 from testbench.errors import BadInputError, ScenarioError
-from testbench.runner.suite import expand_paths, plan_jobs, summarise, write_junit
+from testbench.cli.commands.suite import _row_text
+from testbench.runner.suite import expand_paths, plan_jobs, summarise, verdict, write_junit
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
@@ -55,6 +56,53 @@ def test_summary_means_and_junit_failure(tmp_path: Path) -> None:
     failure = cases[1].find("failure")
     assert failure is not None and "expected success=true" in failure.get("message", "")
     assert cases[0].find("failure") is None
+
+
+def _row(name: str, success: bool, expect: dict[str, object], met: bool) -> dict[str, object]:
+    return {
+        "scenario": name,
+        "seed": 1,
+        "success": success,
+        "spl": 0.9 if success else 0.0,
+        "ne": 0.3 if success else 2.0,
+        "osr": success,
+        "ndtw": 0.8,
+        "sdtw": 0.8 if success else 0.0,
+        "expect": expect,
+        "expect_met": met,
+        "expect_failures": [] if met else ["expected success=true, got false"],
+    }
+
+
+def test_a_failed_run_without_expect_is_reported_never_a_silent_pass(tmp_path: Path) -> None:
+    runs = [
+        _row("reached", True, {"success": True}, True),
+        _row("missed", False, {"success": True}, False),
+        _row("known_failure", False, {}, True),
+        _row("fault_case", False, {"stop_reason": "fault"}, True),
+    ]
+    assert [verdict(r) for r in runs] == ["pass", "FAIL", "reported (no expect)", "pass"]
+    assert _row_text(runs[2]) == (
+        "known_failure seed 1: reported (no expect) (did not reach the goal)"
+    )
+    summary = summarise(runs)
+    assert summary.sr == pytest.approx(0.25)
+    sub = summary.expecting_success
+    assert sub["runs"] == 2 and sub["sr"] == pytest.approx(0.5)
+    assert sub["spl"] == pytest.approx(0.45)
+    assert summary.headline() == (
+        "SR 0.25, SPL 0.23 over all 4 runs; SR 0.50, SPL 0.45 over the 2 runs whose scenario"
+        " expects success"
+    )
+    assert summary.to_json_dict()["expecting_success"]["sr"] == pytest.approx(0.5)
+    path = tmp_path / "junit.xml"
+    write_junit(summary, path)
+    root = ET.parse(path).getroot()
+    assert (root.get("failures"), root.get("skipped"), root.get("errors")) == ("1", "1", "0")
+    cases = {c.get("name"): c for c in root.findall("testcase")}
+    skipped = cases["known_failure[seed=1]"].find("skipped")
+    assert skipped is not None and '"success": false' in skipped.get("message", "")
+    assert cases["fault_case[seed=1]"].find("skipped") is None  # its own expectation held
 
 
 def test_bad_files_stop_the_suite_before_anything_runs(tmp_path: Path) -> None:

@@ -43,10 +43,14 @@ def run(args: argparse.Namespace) -> int:
     ) as bar:
         task = bar.add_task("", total=None)
 
+        successes: list[bool] = []
+
         def progress(done: int, total: int, row: dict[str, Any]) -> None:
-            bar.update(task, completed=done, total=total, description=_row_text(row))
+            successes.append(bool(row.get("success")))
+            text = f"{_row_text(row)}  (SR so far {sum(successes) / len(successes):.2f})"
+            bar.update(task, completed=done, total=total, description=text)
             if not sys.stderr.isatty():
-                print(f"[{done}/{total}] {_row_text(row)}", file=sys.stderr, flush=True)
+                print(f"[{done}/{total}] {text}", file=sys.stderr, flush=True)
 
         summary = run_suite(
             [Path(p) for p in args.paths],
@@ -59,10 +63,13 @@ def run(args: argparse.Namespace) -> int:
             progress=progress,
         )
     print(Path(summary.out_dir, "summary.md").read_text())
+    print(summary.headline())
     print(f"artefacts: {summary.out_dir}")
     return 0 if summary.all_expectations_met else 1
 
 
 def _row_text(row: dict[str, Any]) -> str:
-    verdict = "error" if row.get("error") else ("ok" if row.get("expect_met") else "FAILED")
-    return f"{row.get('scenario')} seed {row.get('seed')}: {verdict}"
+    from testbench.runner.suite import verdict
+
+    reached = "reached the goal" if row.get("success") else "did not reach the goal"
+    return f"{row.get('scenario')} seed {row.get('seed')}: {verdict(row)} ({reached})"
