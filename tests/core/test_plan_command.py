@@ -117,3 +117,35 @@ def test_solver_bench_reports_both_solvers() -> None:
         == figures["solver_raster_exhaustive_solved_fraction"]
     )
     assert abs(figures["solver_slsqp_objective_gap_mean"]) < 0.05
+
+
+def test_decompose_output_feeds_plan_graph_as_it_is(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["decompose", "go through the door and stop by the sofa", "--pretty"]) == 0
+    printed = capsys.readouterr().out
+    assert printed.startswith('{\n  "instruction"')  # indented
+    graph_file = tmp_path / "graph.json"
+    graph_file.write_text(printed)
+    status, data = _plan(capsys, str(HALL), "--graph", str(graph_file), "--out", str(tmp_path))
+    assert status in (0, 1)
+    assert data["graph"] == json.loads(printed)["graph"]
+
+
+def test_a_failed_decomposition_file_is_bad_input(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    graph_file = tmp_path / "graph.json"
+    graph_file.write_text(json.dumps({"instruction": "", "graph": None, "error": "empty"}))
+    assert main(["plan", str(HALL), "--graph", str(graph_file)]) == 2
+    assert "the decomposition failed: empty" in capsys.readouterr().err
+
+
+def test_plan_takes_set_overrides(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    status, data = _plan(capsys, str(HALL), "--out", str(tmp_path))
+    status_tight, tight = _plan(
+        capsys, str(HALL), "--set", "goal.radius=0.01", "--out", str(tmp_path / "tight")
+    )
+    assert data["waypoints"] == tight["waypoints"]
+    assert data["goal_distance"] > 0.01
+    assert (status, status_tight) == (0, 1) and tight["success"] is False

@@ -47,6 +47,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="with --decomposer llm: use the rule decomposer when the LLM fails",
     )
     parser.add_argument(
+        "--pretty",
+        action="store_true",
+        help="indent the JSON (one instruction; `testbench plan --graph FILE` reads it as it is)",
+    )
+    parser.add_argument(
         "--no-cache",
         action="store_true",
         help="with --decomposer llm: do not read or write the cache",
@@ -58,10 +63,12 @@ def run(args: argparse.Namespace) -> int:
         raise BadInputError("give either TEXT or --jsonl IN (not both, not neither)")
     if args.out is not None and args.jsonl is None:
         raise BadInputError("--out goes with --jsonl")
+    if args.pretty and args.jsonl is not None:
+        raise BadInputError("--pretty goes with one TEXT (--jsonl writes one object per line)")
     decomposer = _build(args)
     if args.text is not None:
         row = decompose_one(decomposer, args.text)
-        print(json.dumps(row, ensure_ascii=False))
+        print(json.dumps(row, ensure_ascii=False, indent=2 if args.pretty else None))
         return 2 if row["error"] else 0
     lines = _read_lines(args.jsonl)
     if args.out is None:

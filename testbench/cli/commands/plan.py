@@ -8,6 +8,7 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from testbench.cli.options import add_set_option
 from testbench.errors import BadInputError
 
 if TYPE_CHECKING:
@@ -28,11 +29,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--graph",
         metavar="FILE",
-        help="instruction graph (the paper's stage JSON) instead of decomposing the instruction",
+        help="instruction graph (the paper's stage JSON, or `testbench decompose` output) instead"
+        " of decomposing the instruction",
     )
+    add_set_option(parser, "override a scenario key, e.g. agent.params.near_distance_m=1.5")
 
 
 def _load_graph(path: str) -> InstructionGraph:
+    """The paper's stage JSON, or `testbench decompose`'s output ({"instruction", "graph",
+    "error"}) as it is."""
     from gcvln.errors import InstructionError
     from gcvln.instruction.graph import InstructionGraph
 
@@ -40,6 +45,14 @@ def _load_graph(path: str) -> InstructionGraph:
         text = Path(path).read_text(encoding="utf-8")
     except OSError as exc:
         raise BadInputError(f"cannot read the graph file {path}: {exc.strerror}") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise BadInputError(f"{path}:{exc.lineno}: not JSON ({exc.msg})") from None
+    if isinstance(data, dict) and {"instruction", "graph", "error"} >= data.keys() >= {"graph"}:
+        if data.get("error"):
+            raise BadInputError(f"{path}: the decomposition failed: {data['error']}")
+        text = json.dumps(data["graph"])
     try:
         return InstructionGraph.from_json(text)
     except InstructionError as exc:
@@ -53,7 +66,7 @@ def run(args: argparse.Namespace) -> int:
     from testbench.runner.api import default_out_dir
     from testbench.scenario import load_scenario
 
-    scenario = load_scenario(Path(args.scenario))
+    scenario = load_scenario(Path(args.scenario), args.overrides)
     if scenario.world is None:
         raise BadInputError(f"scenario '{scenario.name}' has no world: there is no map to plan on")
     if args.graph:
