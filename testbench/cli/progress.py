@@ -2,10 +2,15 @@
 
 from __future__ import annotations
 
+import os
+import time
+from pathlib import Path
 from typing import TextIO
 
 from testbench.runner.episode import Progress
 from testbench.runner.result import Result
+
+_IMPORTED_AT = time.perf_counter()
 
 
 class ProgressLine:
@@ -38,11 +43,26 @@ class ProgressLine:
             self.stream.flush()
 
 
+def seconds_since_start() -> float:
+    """Wall seconds since this process started (Linux: from /proc; elsewhere since this module
+    was imported, which is early in every command)."""
+    try:
+        fields = Path("/proc/self/stat").read_text().rsplit(")", 1)[1].split()
+        start_ticks = float(fields[19])  # field 22 of stat(5): start time after boot, in ticks
+        uptime_s = float(Path("/proc/uptime").read_text().split()[0])
+        return max(0.0, uptime_s - start_ticks / os.sysconf("SC_CLK_TCK"))
+    except (OSError, ValueError, IndexError):
+        return time.perf_counter() - _IMPORTED_AT
+
+
 def print_result_table(result: Result, stream: TextIO) -> None:
+    """The result as a table; the wall time row adds the command's own start-up (imports,
+    loading, the ground truth) to the episode's wall time."""
     from rich.console import Console
     from rich.table import Table
 
-    table = Table(title=f"{result.scenario} (seed {result.seed}, agent {result.agent})")
+    title = f"{result.scenario} (seed {result.seed}, agent {result.agent}, base {result.base})"
+    table = Table(title=title)
     table.add_column("metric")
     table.add_column("value", justify="right")
     rows = [
@@ -52,9 +72,18 @@ def print_result_table(result: Result, stream: TextIO) -> None:
         ("oracle success", "yes" if result.osr else "no"),
         ("SPL", f"{result.spl:.3f}"),
         ("nDTW / SDTW", f"{result.ndtw:.3f} / {result.sdtw:.3f}"),
-        ("path length", f"{result.path_length:.2f} m (shortest {result.shortest_path_m:.2f} m)"),
+        (
+            "path length",
+            # the shortest path ends at the goal point, a run may stop anywhere within the radius
+            f"{result.path_length:.2f} m"
+            f" (shortest to the goal point {result.shortest_path_m:.2f} m)",
+        ),
         ("collisions", str(result.collisions)),
-        ("simulated / wall time", f"{result.sim_time_s:.1f} s / {result.wall_time_s:.1f} s"),
+        (
+            "simulated / wall time",
+            f"{result.sim_time_s:.1f} s / {result.wall_time_s:.1f} s"
+            f" ({seconds_since_start():.1f} s with start-up)",
+        ),
         (
             "planning median / p95",
             f"{result.planning_ms_median:.1f} / {result.planning_ms_p95:.1f} ms",

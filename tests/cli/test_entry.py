@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 
@@ -29,15 +30,19 @@ def test_an_unknown_option_before_a_command_is_the_top_levels(
 
 
 def test_schema_into_a_pipe_closed_early_ends_without_a_traceback() -> None:
-    writer = subprocess.Popen(
-        [sys.executable, "-m", "testbench", "schema"],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-    )
-    assert writer.stdout is not None and writer.stderr is not None
-    writer.stdout.readline()
-    writer.stdout.close()  # what `| head -1` does once it has its line
-    stderr = writer.stderr.read().decode()
-    assert writer.wait(timeout=60) == EXIT_BROKEN_PIPE
+    read_end, write_end = os.pipe()
+    os.close(read_end)  # the reader is gone before anything is written: `| head` that exited
+    try:
+        done = subprocess.run(
+            [sys.executable, "-m", "testbench", "schema"],
+            stdout=write_end,
+            stderr=subprocess.PIPE,
+            timeout=60,
+            check=False,
+        )
+    finally:
+        os.close(write_end)
+    stderr = done.stderr.decode()
+    assert done.returncode == EXIT_BROKEN_PIPE
     assert "Traceback" not in stderr
     assert "BrokenPipeError" not in stderr
