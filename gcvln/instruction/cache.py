@@ -1,7 +1,12 @@
-"""On-disk cache of decomposed instructions, keyed by instruction, model and prompt version."""
+"""On-disk cache of decomposed instructions, keyed by instruction, model and prompt version.
+
+Only validated graphs are written (the caller stores nothing else); an entry that is too
+large, too deeply nested or not a valid graph is a miss, never an error.
+"""
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import logging
@@ -11,10 +16,12 @@ from pathlib import Path
 
 from gcvln.errors import InstructionError
 from gcvln.instruction.graph import InstructionGraph
+from gcvln.instruction.reply_limits import loads_bounded
 
 log = logging.getLogger(__name__)
 
 DEFAULT_CACHE_DIR = Path("~/.cache/gcvln/decompose")
+MAX_ENTRY_BYTES = 256 * 1024  # far above any real graph; larger files are not read
 
 
 class GraphCache:
@@ -33,7 +40,9 @@ class GraphCache:
     def get(self, key: str) -> InstructionGraph | None:
         path = self._path(key)
         try:
-            data = json.loads(path.read_text(encoding="utf-8"))
+            if path.stat().st_size > MAX_ENTRY_BYTES:
+                raise ValueError(f"larger than {MAX_ENTRY_BYTES} bytes")
+            data = loads_bounded(path.read_text(encoding="utf-8"))
             return InstructionGraph.from_json(data["graph"])
         except FileNotFoundError:
             return None
@@ -42,8 +51,10 @@ class GraphCache:
             return None
 
     def put(self, key: str, instruction: str, model: str, graph: InstructionGraph) -> None:
+        """Store a validated graph; the instruction is kept for people reading the file."""
         path = self._path(key)
         record = {"instruction": instruction, "model": model, "graph": graph.to_json()}
+        tmp = ""
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
             # write then rename, so a concurrent reader never sees half a file
@@ -53,3 +64,6 @@ class GraphCache:
             os.replace(tmp, path)
         except OSError as exc:
             log.warning("could not write cache entry %s: %s", path, exc)
+            if tmp:  # a half-written file is never left behind
+                with contextlib.suppress(OSError):
+                    os.unlink(tmp)
