@@ -51,6 +51,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="with --decomposer llm: do not read or write the cache",
     )
+    parser.add_argument(
+        "--deadline-s",
+        type=float,
+        metavar="S",
+        help="with --decomposer llm: give up on the LLM after S seconds per instruction,"
+        " all attempts included (default GCVLN_LLM_DEADLINE_S; each request is also bounded"
+        " by GCVLN_LLM_TIMEOUT_S)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -82,8 +90,10 @@ def _build(args: argparse.Namespace) -> Decomposer:
             options["fallback_to_rules"] = True
         if args.no_cache:
             options["use_cache"] = False
-    elif args.fallback or args.no_cache:
-        raise BadInputError("--fallback and --no-cache go with --decomposer llm")
+        if args.deadline_s is not None:
+            options["deadline_s"] = args.deadline_s
+    elif args.fallback or args.no_cache or args.deadline_s is not None:
+        raise BadInputError("--fallback, --no-cache and --deadline-s go with --decomposer llm")
     try:
         return make_decomposer(args.decomposer, **options)
     except ConfigError as exc:
