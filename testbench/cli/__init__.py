@@ -7,6 +7,7 @@ Exit 2 always means bad input with a one-line reason; libraries log, only this l
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import logging
 import pkgutil
@@ -80,9 +81,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except TestbenchError as exc:
         print(f"testbench {args.command}: {exc}", file=sys.stderr)
         return exc.exit_code
-    except KeyboardInterrupt:
-        print(f"testbench {args.command}: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as exc:  # Ctrl-C, or any stop signal (hal.stop_path.SignalStop)
+        name = getattr(exc, "signal_name", "SIGINT")
+        with contextlib.suppress(OSError):  # after SIGHUP the terminal may be gone
+            print(f"testbench {args.command}: interrupted by {name}", file=sys.stderr)
+        return int(getattr(exc, "exit_code", 130))
     except Exception as exc:  # the method's own errors are bad input too
         from gcvln.errors import GcvlnError
 

@@ -5,8 +5,10 @@ limits, the command watchdog (a command older than command_timeout_s becomes zer
 heartbeat watchdog (no heartbeat for heartbeat_timeout_s, or none at all within
 discovery_timeout_s of opening: zero + brake, then DriverError), device faults reported by
 the backend (zero + brake, then DriverError), a latched e-stop, and zero on close (so a
-`with` block also stops the base on Ctrl-C). Time comes from the Clock port: simulated time
-in the testbench, the wall clock on the robot.
+`with` block also stops the base on Ctrl-C). A driver with drives_hardware = True is guarded
+by the process's stop path (stop_path.py) from open() to close(): a stop signal, an escaped
+exception or interpreter exit close it, and its I/O and close() are not cut by a signal.
+Time comes from the Clock port: simulated time in the testbench, the wall clock on the robot.
 
 A backend implements _open, _close, _write (apply a clamped body twist) and state(); it may
 implement _service() (bus I/O, called first by tick()), _brake(), _last_heartbeat_s() (with
@@ -25,6 +27,7 @@ from gcvln.ports import Clock
 from gcvln.types import BaseState, RobotSpec, Twist
 from testbench.errors import DriverError
 from testbench.hal.constants import DEFAULT_TIMING
+from testbench.hal.stop_path import STOP_PATH
 from testbench.lifetime import OpensOnEnter
 
 log = logging.getLogger(__name__)
@@ -44,6 +47,7 @@ class BaseDriver(OpensOnEnter):
 
     kind: str = "abstract"
     heartbeat_required: bool = False
+    drives_hardware: bool = False  # a real (or emulated) device moves: guard it (stop_path)
 
     def __init__(
         self, clock: Clock, robot: RobotSpec, *, safety: SafetyConfig | None = None
@@ -68,18 +72,26 @@ class BaseDriver(OpensOnEnter):
         self._last_command_s = None
         self._command_active = False
         self._fault = None
+        if self.drives_hardware:
+            STOP_PATH.guard(self)
 
     def close(self) -> None:
-        """Command zero and release the device; never raises for a base that is already gone."""
+        """Command zero and release the device; never raises for a base that is already gone.
+
+        A stop signal arriving meanwhile takes effect only once the device is closed."""
         if not self._opened:
             return
-        try:
-            self._apply(Twist())
-        except Exception as exc:  # the device may be gone; closing must still finish
-            log.warning("could not command zero while closing %s base: %s", self.kind, exc)
-        finally:
-            self._opened = False
-            self._close()
+        with STOP_PATH.critical():
+            try:
+                self._apply(Twist())
+            except Exception as exc:  # the device may be gone; closing must still finish
+                log.warning("could not command zero while closing %s base: %s", self.kind, exc)
+            finally:
+                self._opened = False
+                try:
+                    self._close()
+                finally:
+                    STOP_PATH.release(self)
 
     @property
     def is_open(self) -> bool:
@@ -96,13 +108,14 @@ class BaseDriver(OpensOnEnter):
         if self._fault is not None:
             raise DriverError(self._fault)
         now = self.clock.now_s()
-        if self._estopped:
-            self._apply(Twist())
-            return
-        clamped = self.clamp(twist)
-        self._last_command_s = now
-        self._command_active = not clamped.is_zero()
-        self._apply(clamped)
+        with STOP_PATH.critical():
+            if self._estopped:
+                self._apply(Twist())
+                return
+            clamped = self.clamp(twist)
+            self._last_command_s = now
+            self._command_active = not clamped.is_zero()
+            self._apply(clamped)
 
     def clamp(self, twist: Twist) -> Twist:
         """Limit linear speed (vector norm) and yaw rate; a non-finite component gives zero."""
@@ -124,8 +137,9 @@ class BaseDriver(OpensOnEnter):
         self._estopped = True
         self._command_active = False
         if self._opened:
-            self._apply(Twist())
-            self._brake()
+            with STOP_PATH.critical():
+                self._apply(Twist())
+                self._brake()
 
     def release_estop(self) -> None:
         self._estopped = False
@@ -153,6 +167,10 @@ class BaseDriver(OpensOnEnter):
             return
         if self._fault is not None:
             raise DriverError(self._fault)
+        with STOP_PATH.critical():
+            self._service_and_watch()
+
+    def _service_and_watch(self) -> None:
         self._service()
         now = self.clock.now_s()
         self._check_heartbeat(now)

@@ -53,6 +53,7 @@ class HexStdBaseDriver(BaseDriver):
 
     kind = "hexstd"
     heartbeat_required = True
+    drives_hardware = True
 
     def __init__(
         self,

@@ -13,41 +13,15 @@ from pathlib import Path
 import pytest
 
 from testbench.chassis.links import open_pty
-from testbench.hal.framelog import FrameRecord, read_jsonl
+from tests.hal.pty_chassis import TESTBENCH, run_chassis
+from tests.hal.pty_chassis import received as _received
 
-TESTBENCH = [sys.executable, "-m", "testbench"]
 pytestmark = pytest.mark.slow
-
-
-def _chassis(tmp_path: Path, *extra: str) -> Iterator[tuple[str, Path, int]]:
-    record = tmp_path / "frames.jsonl"
-    proc = subprocess.Popen(
-        [*TESTBENCH, "emulate-chassis", "--serial-pty", "--record", str(record), *extra],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    try:
-        assert proc.stdout is not None
-        path = proc.stdout.readline().strip()
-        assert path.startswith("/dev/"), proc.stderr.read() if proc.stderr else ""
-        yield path, record, proc.pid
-    finally:
-        proc.send_signal(signal.SIGINT)
-        try:
-            assert proc.wait(timeout=5) == 0
-        finally:
-            proc.kill()
 
 
 @pytest.fixture
 def chassis(tmp_path: Path) -> Iterator[tuple[str, Path, int]]:
-    yield from _chassis(tmp_path, "--silence-on-sigusr1")
-
-
-def _received(record: Path) -> list[FrameRecord]:
-    time.sleep(0.2)  # let the chassis read the final frames
-    return [f for f in read_jsonl(str(record)) if f.direction == "rx"]
+    yield from run_chassis(tmp_path, "--silence-on-sigusr1")
 
 
 def _jog(*args: str, timeout_s: float = 20.0) -> tuple[subprocess.CompletedProcess[str], float]:

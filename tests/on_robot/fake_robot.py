@@ -4,6 +4,8 @@ chassis on a python-can virtual channel, ticked on the wall clock in a thread.
 
 Run as a script it is `testbench` with that robot attached:
     python -m tests.on_robot.fake_robot CHANNEL run SCENARIO --hardware HW.yaml --yes
+or, with CHANNEL `--sensors-only`, with only the stand-in camera and T265 (a robot that stands
+still), for a base elsewhere (`testbench emulate-chassis --serial-pty`).
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ import threading
 import time
 import types
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -27,6 +29,7 @@ from testbench.hal.clock import MonotonicClock
 from testbench.hal.transport import CanTransport
 
 T265_MOUNT = Pose2D(0.15, 0.0, 0.0)  # robot.yaml sensors.pose.mount_xyz_m (planar)
+SENSORS_ONLY = "--sensors-only"
 
 
 @dataclass
@@ -35,6 +38,13 @@ class FakeRobot:
     chassis: EmulatedChassis
     base_pose: Pose2D
     stop: Callable[[], None]
+
+
+@dataclass
+class StandingRobot:
+    """What the stand-in T265 follows when the base is not in this process: it never moves."""
+
+    base_pose: Pose2D = field(default_factory=Pose2D)
 
 
 def start_robot(channel: str) -> FakeRobot:
@@ -171,7 +181,7 @@ def fake_orbbec(width_px: int = 64, height_px: int = 40) -> types.ModuleType:
     return ob
 
 
-def fake_realsense(robot: FakeRobot) -> types.ModuleType:
+def fake_realsense(robot: FakeRobot | StandingRobot) -> types.ModuleType:
     """pyrealsense2 2.53.1 as T265PoseSensor uses it: the T265's pose (its own axes) at the
     mount on the robot's true base pose, relative to where it was at start."""
     rs = _module("pyrealsense2")
@@ -213,7 +223,7 @@ def fake_realsense(robot: FakeRobot) -> types.ModuleType:
     return rs
 
 
-def fake_sdks(robot: FakeRobot) -> dict[str, types.ModuleType]:
+def fake_sdks(robot: FakeRobot | StandingRobot) -> dict[str, types.ModuleType]:
     """The stand-in SDK modules by import name (to put into sys.modules)."""
     return {"pyorbbecsdk": fake_orbbec(), "pyrealsense2": fake_realsense(robot)}
 
@@ -221,6 +231,9 @@ def fake_sdks(robot: FakeRobot) -> dict[str, types.ModuleType]:
 def main(argv: list[str]) -> int:
     from testbench.cli import main as testbench_main
 
+    if argv[0] == SENSORS_ONLY:
+        sys.modules.update(fake_sdks(StandingRobot()))
+        return testbench_main(argv[1:])
     robot = start_robot(argv[0])
     sys.modules.update(fake_sdks(robot))
     try:

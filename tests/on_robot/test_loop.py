@@ -99,9 +99,9 @@ def test_sigterm_stops_with_zero_and_exit_143() -> None:
     try:
         with stop_on_signals(stop):
             trace = drive(agent, robot.devices, task(), stop=stop, waiter=robot.waiter)
-        assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # handler restored
     finally:
         robot.close()
+    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # restored once the base closed
     assert trace.stop_reason == "interrupted" and trace.interrupted_by == "SIGTERM"
     assert agent.steps == 20  # stopped before the next control step
     assert trace.final_command == Twist()

@@ -17,10 +17,12 @@ was opened, close it, exit 3), wait until the base is enabled and the pose and c
 then run the loop on the wall clock.
 
 Exit status: 0 / 1 as in simulation (the scenario's `expect`), 3 after a fault (DriverError,
-SensorFault, an agent or detector error): stop_reason "fault"; 130 after Ctrl-C (SIGINT) and
-143 after SIGTERM: stop_reason "interrupted" with `interrupted_by`. Whatever ends the loop, the
-base is commanded zero and every device is closed (the base's close() sends zero, standby and
-brake). A second Ctrl-C while stopping raises KeyboardInterrupt (the devices are still closed).
+SensorFault, an agent or detector error): stop_reason "fault"; 128 + signum after a stop
+signal (130 Ctrl-C / SIGINT, 143 SIGTERM, 129 SIGHUP, 131 SIGQUIT): stop_reason "interrupted"
+with `interrupted_by`. Whatever ends the loop, the base is commanded zero and every device is
+closed (the base's close() sends zero, standby and brake); the process's stop path
+(testbench.hal.stop_path) also closes the base on an escaped exception or at exit. A second
+signal while stopping raises SignalStop, a KeyboardInterrupt (the devices are still closed).
 
 Modules: signals (stop requests), pacing (wall-clock waiting), adapters (pose mount, camera
 reader), devices (opening, readiness), detector (the configured detector and its check), task

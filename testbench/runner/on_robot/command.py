@@ -65,7 +65,7 @@ def describe_plan(
         f"  limits:      {scenario.limits.time_s:g} s, {scenario.limits.distance_m:g} m;"
         f" speed <= {limits.max_linear_speed_m_s:g} m/s, {limits.max_angular_speed_rad_s:g}"
         f" rad/s; control {config.control.rate_hz:g} Hz",
-        "  stop:        Ctrl-C (or SIGTERM) commands zero and closes every device",
+        "  stop:        Ctrl-C (or SIGTERM, SIGHUP, SIGQUIT) commands zero and closes every device",
         "  writes:      result.json and trace.json (no run.mcap on the robot yet)",
     ]
     return "\n".join(lines)

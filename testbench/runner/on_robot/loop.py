@@ -171,8 +171,9 @@ def drive(
     except RuntimeFault as exc:
         trace.stop_reason, trace.fault = "fault", str(exc)
         log.error("runtime fault: %s", exc)
-    except KeyboardInterrupt:
-        trace.stop_reason, trace.interrupted_by = "interrupted", "SIGINT"
+    except KeyboardInterrupt as exc:  # Ctrl-C without a handler, or a second stop signal
+        trace.stop_reason = "interrupted"
+        trace.interrupted_by = stop.signal_name or getattr(exc, "signal_name", "SIGINT")
     except Exception as exc:  # an agent bug must not leave the robot driving
         log.exception("the agent failed")
         trace.stop_reason, trace.fault = "fault", f"agent error: {type(exc).__name__}: {exc}"

@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 from typing import Any
 
+from testbench.hal.stop_path import STOP_SIGNALS, signal_exit_status
 from testbench.runner.episode import EpisodeTrace, RunOptions, episode_result
 from testbench.runner.expectations import EXIT_FAULT, exit_status
 from testbench.runner.on_robot.loop import DriveTrace
@@ -14,7 +15,8 @@ from testbench.runner.result import Result
 from testbench.scenario import Scenario
 
 EXIT_BAD_INPUT, EXIT_SIGINT, EXIT_SIGTERM = 2, 130, 143
-SIGNAL_EXIT = {"SIGINT": EXIT_SIGINT, "SIGTERM": EXIT_SIGTERM}
+# 128 + signum for every stop signal: SIGINT 130, SIGTERM 143, SIGHUP 129, SIGQUIT 131.
+SIGNAL_EXIT = {s.name: signal_exit_status(s.name) for s in STOP_SIGNALS}
 METRICS_NOTE = (
     "on the robot: path = pose-source trace in the start frame (odom origin = robot.start);"
     " ne/osr = Euclidean distance to the goal in that frame (no geodesic without a world);"
@@ -90,7 +92,8 @@ def write_outputs(out: Path, result: Result, trace: DriveTrace, hardware_file: s
 
 
 def exit_code(scenario: Scenario, result: Result, trace: DriveTrace) -> int:
-    """130 / 143 after SIGINT / SIGTERM, 3 after a fault, else the expectation's 0 / 1."""
+    """128 + signum after a stop signal (130 SIGINT, 143 SIGTERM, 129 SIGHUP, 131 SIGQUIT),
+    3 after a fault, else the expectation's 0 / 1."""
     if trace.interrupted_by is not None:
         return SIGNAL_EXIT.get(trace.interrupted_by, EXIT_SIGINT)
     return exit_status(scenario.expect, result)

@@ -1,15 +1,11 @@
-"""Stopping an on-robot run on SIGINT / SIGTERM: a stop request the control loop polls."""
+"""Stopping an on-robot run on a stop signal: a stop request the control loop polls."""
 
 from __future__ import annotations
 
 import contextlib
-import logging
-import signal
-import threading
 from collections.abc import Iterator
-from types import FrameType
 
-log = logging.getLogger(__name__)
+from testbench.hal.stop_path import STOP_PATH
 
 
 class StopRequest:
@@ -37,27 +33,15 @@ class Interrupted(Exception):
 
 @contextlib.contextmanager
 def stop_on_signals(stop: StopRequest) -> Iterator[None]:
-    """SIGINT and SIGTERM set `stop` instead of raising; the old handlers come back on exit.
+    """SIGINT, SIGTERM, SIGHUP and SIGQUIT set `stop` instead of raising (the process's stop
+    path, testbench.hal.stop_path, with this run as its listener); its handlers go once the
+    block has ended and every base is closed.
 
-    A second SIGINT raises KeyboardInterrupt, so a loop stuck in a driver call can still be
-    broken. Off the main thread (where handlers cannot be installed) this does nothing."""
-    if threading.current_thread() is not threading.main_thread():
+    A second signal raises SignalStop (a KeyboardInterrupt), so a loop stuck in a driver call
+    can still be broken; zero + brake + close are not interrupted by it. Off the main thread
+    (where handlers cannot be installed) signals are not handled."""
+    with STOP_PATH.listening(stop.request):
         yield
-        return
-
-    def handler(signum: int, frame: FrameType | None) -> None:
-        name = signal.Signals(signum).name
-        if stop.requested and signum == signal.SIGINT:
-            raise KeyboardInterrupt
-        log.warning("%s received: stopping the robot", name)
-        stop.request(name)
-
-    previous = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
-    try:
-        yield
-    finally:
-        for s, old in previous.items():
-            signal.signal(s, old)
 
 
 __all__ = ["Interrupted", "StopRequest", "stop_on_signals"]
