@@ -90,6 +90,8 @@ class EmulatedChassis:
         self._command = Twist()
         self._last_command_s: float | None = None
         self._wheel_m = [0.0, 0.0, 0.0]
+        self._odometry_pairs_faulted = 0  # pairs sent since odometry_jump_after_s
+        self.odometry_jumps_sent = 0
         # Bookkeeping.
         now = clock.now_s()
         self._last_tick_s = now
@@ -250,7 +252,8 @@ class EmulatedChassis:
                 flags,
                 self.errors.power,
             )
-            s0, s1, s2 = (s * 1000.0 for s in self._wheel_m)
+            shift_mm = self._odometry_shift_mm(now)
+            s0, s1, s2 = (s * 1000.0 + shift_mm for s in self._wheel_m)
             self._queue(
                 hexstd.ChassisState(
                     error=int(self._fatal_error()),
@@ -275,6 +278,19 @@ class EmulatedChassis:
             self._queue(hexstd.Odometry(_i32(-s0), _i32(s2)), now)
             self._queue(hexstd.Odometry2(_i32(-s1), 0), now)
             self._queue(errors, now)
+
+    def _odometry_shift_mm(self, now: float) -> int:
+        """2**31 on every other odometry pair from faults.odometry_jump_after_s, else 0."""
+        f = self.faults
+        if f.odometry_jump_after_s is None or now < f.odometry_jump_after_s:
+            return 0
+        if f.odometry_jump_count is not None and self.odometry_jumps_sent >= f.odometry_jump_count:
+            return 0
+        self._odometry_pairs_faulted += 1
+        if self._odometry_pairs_faulted % 2 == 0:
+            return 0
+        self.odometry_jumps_sent += 1
+        return 2**31
 
     def _queue(self, message: hexstd.Message, now: float) -> None:
         arbitration_id, payload = hexstd.encode(message, self.device_id)

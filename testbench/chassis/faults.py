@@ -13,8 +13,10 @@ class ChassisFaults:
     for frames it receives; delay_s: every sent frame arrives this late; silent_after_s /
     silent_for_s (base_silence): from that time the chassis sends nothing (for that long, or for
     good when None); error_after_s with error_motor / error_flags (ErrorReport fields and flag
-    bits): the chassis reports that error from then on, until cleared; seed: the numpy
-    Generator's seed for the drops."""
+    bits): the chassis reports that error from then on, until cleared; odometry_jump_after_s:
+    from then on every other odometry frame pair carries counters shifted by 2**31 mm (a
+    corrupt reading; the pairs between are true), odometry_jump_count times (None: for good);
+    seed: the numpy Generator's seed for the drops."""
 
     can_frame_drop: float = 0.0
     rx_frame_drop: float = 0.0
@@ -24,6 +26,8 @@ class ChassisFaults:
     error_after_s: float | None = None
     error_motor: int = 0
     error_flags: int = 0
+    odometry_jump_after_s: float | None = None
+    odometry_jump_count: int | None = None
     seed: int = 0
 
     def __post_init__(self) -> None:
@@ -33,6 +37,8 @@ class ChassisFaults:
                 raise ValueError(f"{name} must be a probability in [0, 1], got {value}")
         if self.delay_s < 0:
             raise ValueError(f"delay_s must be >= 0, got {self.delay_s}")
+        if self.odometry_jump_count is not None and self.odometry_jump_count < 0:
+            raise ValueError(f"odometry_jump_count must be >= 0, got {self.odometry_jump_count}")
 
     def silent_at(self, t_s: float) -> bool:
         if self.silent_after_s is None or t_s < self.silent_after_s:

@@ -6,6 +6,10 @@ simulated time as well as on the wall clock: discovering (wait for a heartbeat, 
 device ID) -> enabling (send enable until the heartbeat says enabled) -> mode (send state set
 mode 2 until the state frame says mode 2) -> ready (stream speed set at speed_rate_hz; a
 periodic frame goes out on the first tick at or after its due time).
+
+Odometry readings that jump further than the base can drive are not integrated
+(odometry_jumps.py): each is counted in `odometry_jumps` and named `odometry_jump` in the
+state's errors for a second; a burst of them is a device fault (zero + brake, DriverError).
 """
 
 from __future__ import annotations
@@ -29,6 +33,7 @@ from testbench.hal.constants import (
     HexStdTiming,
 )
 from testbench.hal.kinematics import WheelOdometry
+from testbench.hal.odometry_jumps import JumpBurst, JumpLimit
 from testbench.hal.transport import Transport
 
 log = logging.getLogger(__name__)
@@ -94,7 +99,10 @@ class HexStdBaseDriver(BaseDriver):
         self._brake_on = False
         self._errors: tuple[str, ...] = ()
         self._measured = Twist()
-        self._odometry = WheelOdometry(self.geometry)
+        jump_limit = JumpLimit.for_robot(self.robot, self.geometry)
+        self._odometry = WheelOdometry(self.geometry, jump_limit)
+        self._jump_burst = JumpBurst()
+        self._odometry_fault: str | None = None
         self._feedback_s: float | None = None
         self._next_retry_s = 0.0
         self._next_speed_s = 0.0
@@ -102,6 +110,7 @@ class HexStdBaseDriver(BaseDriver):
         self.malformed = 0  # HEX-STD frames dropped (too short, unknown function)
         self.malformed_transport = 0  # frames dropped by the transport (serial framing)
         self.frames_in = 0
+        self._jumps_seen = 0
 
     # --- BaseDriver hooks --------------------------------------------------------------------
 
@@ -144,6 +153,8 @@ class HexStdBaseDriver(BaseDriver):
         faults = [e for e in self._errors if e not in WARNING_ERRORS]
         if self._state_error:
             faults.append(f"state_error:0x{self._state_error:02X}")
+        if self._odometry_fault is not None:
+            faults.append(self._odometry_fault)
         return tuple(faults)
 
     def _service(self) -> None:
@@ -230,12 +241,29 @@ class HexStdBaseDriver(BaseDriver):
             )
             self._feedback_s = now
         elif isinstance(message, hexstd.Odometry):
-            self._odometry.on_odometry(message.dl_mm, message.dr_mm)
+            self._odometry.on_odometry(message.dl_mm, message.dr_mm, now)
+            self._check_odometry_jump(now)
         elif isinstance(message, hexstd.Odometry2):
-            self._odometry.on_odometry2(message.dl2_mm)
+            self._odometry.on_odometry2(message.dl2_mm, now)
+            self._check_odometry_jump(now)
         elif isinstance(message, hexstd.ErrorReport):
             self._errors = message.names()
         # Host-to-chassis frames seen on a shared bus (another host) are ignored.
+
+    def _check_odometry_jump(self, now: float) -> None:
+        if self._odometry.rejected == self._jumps_seen:
+            return
+        self._jumps_seen = self._odometry.rejected
+        log.warning(
+            "odometry reading rejected: a wheel counter jumped further than the base can drive"
+            " (%d rejected so far)",
+            self._jumps_seen,
+        )
+        if self._jump_burst.note(now) and self._odometry_fault is None:
+            burst = self._jump_burst
+            self._odometry_fault = (
+                f"odometry_jumps: {burst.count} impossible readings within {burst.window_s:g} s"
+            )
 
     # --- public ------------------------------------------------------------------------------
 
@@ -248,10 +276,17 @@ class HexStdBaseDriver(BaseDriver):
     def odom(self) -> Pose2D:
         return self._odometry.pose
 
+    @property
+    def odometry_jumps(self) -> int:
+        """Odometry readings rejected as impossible jumps since open()."""
+        return self._odometry.rejected
+
     def state(self) -> BaseState:
         errors = list(self._errors)
         if self._state_error:
             errors.append(f"state_error:0x{self._state_error:02X}")
+        if self._jump_burst.recent(self.clock.now_s()):
+            errors.append("odometry_jump")
         stamp = self._feedback_s if self._feedback_s is not None else self._opened_at_s
         return BaseState(
             twist=self._measured,

@@ -21,6 +21,7 @@ from gcvln.config import AgentConfig
 from gcvln.types import Twist
 from testbench.chassis.faults import ChassisFaults
 from testbench.errors import BadInputError
+from testbench.hal.constants import MODE_STANDBY
 from testbench.robot_model import find_robot
 from testbench.runner.on_robot import build_on_robot_agent, run_on_robot
 from testbench.scenario import parse_scenario
@@ -128,6 +129,15 @@ def test_chassis_silence_exits_3_with_stop_reason_fault(tmp_path: Path) -> None:
     assert data["stop_reason"] == "fault" and "stopped answering" in data["fault"]
     assert opener.robot is not None and opener.robot.rig.driver.commanded == Twist()
     assert opener.robot.camera.closed and opener.robot.pose.closed
+
+
+def test_odometry_jump_burst_exits_3_with_stop_reason_fault(tmp_path: Path) -> None:
+    opener = Opener(ChassisFaults(odometry_jump_after_s=0.5))
+    assert _run(tmp_path, opener) == 3
+    data = json.loads((tmp_path / "out" / "result.json").read_text())
+    assert data["stop_reason"] == "fault" and "odometry_jumps: 5 impossible" in data["fault"]
+    assert opener.robot is not None and opener.robot.rig.driver.commanded == Twist()
+    assert opener.robot.rig.chassis.brake and opener.robot.rig.chassis.mode == MODE_STANDBY
 
 
 def test_sigterm_exits_143_after_zero_and_close(tmp_path: Path) -> None:

@@ -15,7 +15,7 @@ NAME = "emulate-chassis"
 HELP = "run an emulated Hexmove chassis on a serial pty or a CAN interface (Ctrl-C ends it)"
 ORDER = 61
 
-ERROR_CHOICES = ("motor", "estop", "bump", "battery_low", "battery_critical")
+ERROR_CHOICES = ("motor", "estop", "bump", "battery_low", "battery_critical", "odometry_jump")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -34,7 +34,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--silence-on-sigusr1", action="store_true", help="kill -USR1 toggles silence (a dead base)"
     )
     faults.add_argument("--error-after-s", type=float, help="raise --error after this long")
-    faults.add_argument("--error", choices=ERROR_CHOICES, default="motor", help="which error")
+    faults.add_argument(
+        "--error",
+        choices=ERROR_CHOICES,
+        default="motor",
+        help="which error (odometry_jump: every other odometry reading jumps by 2^31 mm)",
+    )
     faults.add_argument("--seed", type=int, default=0, help="seed of the frame drops")
 
 
@@ -48,13 +53,15 @@ def _faults(args: argparse.Namespace) -> object:
         "battery_low": hexstd.FLAG_BATTERY_LOW,
         "battery_critical": hexstd.FLAG_BATTERY_CRITICAL,
     }.get(args.error, 0)
+    odometry = args.error == "odometry_jump"
     try:
         return ChassisFaults(
             can_frame_drop=args.drop_prob,
             delay_s=args.delay_s,
             silent_after_s=args.silent_after_s,
             silent_for_s=args.silent_for_s,
-            error_after_s=args.error_after_s,
+            error_after_s=None if odometry else args.error_after_s,
+            odometry_jump_after_s=args.error_after_s if odometry else None,
             error_motor=1 if args.error == "motor" else 0,
             error_flags=flag,
             seed=args.seed,
