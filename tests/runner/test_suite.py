@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from testbench.errors import BadInputError, ScenarioError
 from testbench.cli.commands.suite import _row_text
+from testbench.errors import BadInputError, ScenarioError
 from testbench.runner.suite import expand_paths, plan_jobs, summarise, verdict, write_junit
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
