@@ -1,4 +1,4 @@
-"""Packaging facts a fresh set-up depends on: metadata the build backend accepts without warnings."""
+"""Packaging facts a fresh set-up depends on: metadata the build backend takes without warning."""
 
 from __future__ import annotations
 
