@@ -33,6 +33,23 @@ from testbench.lifetime import OpensOnEnter
 log = logging.getLogger(__name__)
 
 
+def clamp_twist(twist: Twist, robot: RobotSpec) -> Twist:
+    """A body-frame twist within the robot's limits: linear speed by its vector norm, yaw rate
+    by its magnitude, vy zero on a non-holonomic base; a non-finite component gives zero."""
+    if not all(math.isfinite(v) for v in (twist.vx, twist.vy, twist.wz)):
+        log.warning("non-finite velocity command %s replaced by zero", twist)
+        return Twist()
+    v_max = robot.max_linear_speed_m_s
+    w_max = robot.max_angular_speed_rad_s
+    vx, vy = twist.vx, twist.vy
+    if not robot.holonomic:
+        vy = 0.0
+    speed = math.hypot(vx, vy)
+    scale = v_max / speed if speed > v_max else 1.0
+    wz = max(-w_max, min(w_max, twist.wz))
+    return Twist(vx * scale, vy * scale, wz)
+
+
 @dataclass(frozen=True)
 class SafetyConfig:
     """Watchdog timeouts in seconds (vendor demo values from hardware.md)."""
@@ -119,18 +136,7 @@ class BaseDriver(OpensOnEnter):
 
     def clamp(self, twist: Twist) -> Twist:
         """Limit linear speed (vector norm) and yaw rate; a non-finite component gives zero."""
-        if not all(math.isfinite(v) for v in (twist.vx, twist.vy, twist.wz)):
-            log.warning("non-finite velocity command %s replaced by zero", twist)
-            return Twist()
-        v_max = self.robot.max_linear_speed_m_s
-        w_max = self.robot.max_angular_speed_rad_s
-        vx, vy = twist.vx, twist.vy
-        if not self.robot.holonomic:
-            vy = 0.0
-        speed = math.hypot(vx, vy)
-        scale = v_max / speed if speed > v_max else 1.0
-        wz = max(-w_max, min(w_max, twist.wz))
-        return Twist(vx * scale, vy * scale, wz)
+        return clamp_twist(twist, self.robot)
 
     def estop(self) -> None:
         """Latch an emergency stop: zero and brake now, ignore commands until release_estop()."""

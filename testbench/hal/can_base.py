@@ -6,7 +6,7 @@ from typing import Any
 
 from gcvln.ports import Clock
 from gcvln.types import RobotSpec
-from testbench.errors import DriverError
+from testbench.errors import BadInputError
 from testbench.hal.constants import CAN_BITRATE, TRIGGER_A_SPEC
 from testbench.hal.framelog import FrameLog
 from testbench.hal.hexstd_driver import HexStdBaseDriver
@@ -45,7 +45,8 @@ class CanBaseDriver(HexStdBaseDriver):
         try:
             return can.Bus(interface=self.interface, channel=self.channel, bitrate=self.bitrate)
         except (can.CanError, OSError, ValueError, ImportError) as exc:
-            raise DriverError(
+            # nothing was sent: bad input (exit 2), not a fault of a running base
+            raise BadInputError(
                 f"cannot open CAN interface '{self.interface}' channel '{self.channel}': {exc}"
             ) from exc
 

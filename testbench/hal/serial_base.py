@@ -6,7 +6,7 @@ from typing import Any
 
 from gcvln.ports import Clock
 from gcvln.types import RobotSpec
-from testbench.errors import BadInputError, DriverError
+from testbench.errors import BadInputError
 from testbench.hal.constants import SERIAL_BAUD, TRIGGER_A_SPEC
 from testbench.hal.framelog import FrameLog
 from testbench.hal.hexstd_driver import HexStdBaseDriver
@@ -47,7 +47,8 @@ class SerialBaseDriver(HexStdBaseDriver):
         try:
             port = serial.Serial(self.port, self.baud, timeout=0, write_timeout=0.05)
         except (serial.SerialException, OSError, ValueError) as exc:
-            raise DriverError(f"cannot open serial port {self.port}: {exc}") from exc
+            # nothing was sent: bad input (exit 2), not a fault of a running base
+            raise BadInputError(f"cannot open serial port {self.port}: {exc}") from exc
         return PySerialStream(port)
 
     def _link_hint(self) -> str:

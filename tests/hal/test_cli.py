@@ -26,15 +26,19 @@ def chassis(tmp_path: Path) -> Iterator[tuple[str, Path, int]]:
 
 def _jog(*args: str, timeout_s: float = 20.0) -> tuple[subprocess.CompletedProcess[str], float]:
     """Run jog; also return the seconds from its 'connecting' line (driver open) to its exit."""
+    # unbuffered bytes: readline() then takes exactly one line, and communicate() the rest
     proc = subprocess.Popen(
-        [*TESTBENCH, "jog", *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+        [*TESTBENCH, "jog", *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, bufsize=0
     )
     assert proc.stderr is not None
     first = proc.stderr.readline()
     opened_at = time.monotonic()
     out, err = proc.communicate(timeout=timeout_s)
     elapsed_s = time.monotonic() - opened_at
-    return subprocess.CompletedProcess(proc.args, proc.returncode, out, first + err), elapsed_s
+    completed = subprocess.CompletedProcess(
+        proc.args, proc.returncode, out.decode(), (first + err).decode()
+    )
+    return completed, elapsed_s
 
 
 def _start_jog(port: str, vx_m_s: str) -> subprocess.Popen[str]:
@@ -51,6 +55,11 @@ def test_jog_drives_the_chassis_and_ends_with_zero(chassis: tuple[str, Path, int
     assert result.returncode == 0, result.stderr
     lines = [ln for ln in result.stdout.splitlines() if ln.startswith("t=")]
     assert len(lines) >= 3 and "battery 25.2 V" in lines[-1] and "errors none" in lines[-1]
+    assert "over serial: enabled, external command mode" in result.stdout
+    assert "CAN" not in result.stdout and "mode can" not in result.stdout
+    final = result.stdout.splitlines()[-1]
+    assert final.startswith("stopped: ") and "speed vx=+0.000 vy=+0.000" in final
+    assert "STALE" not in result.stdout
     frames = _received(record)
     assert [f.func for f in frames[:2]] == [0x03, 0x11]  # enable, then state set (mode 2)
     assert frames[1].payload[0] == 2
@@ -84,6 +93,36 @@ def test_jog_exits_3_soon_after_the_chassis_goes_silent(chassis: tuple[str, Path
     speed = [f for f in frames if f.func == 0x12]
     assert speed[-1].payload == bytes(8)
     assert any(f.func == 0x11 and f.payload[2] == 1 for f in frames)  # brake
+
+
+def test_jog_marks_feedback_stale_once_the_base_is_silent(
+    chassis: tuple[str, Path, int],
+) -> None:
+    port, _, chassis_pid = chassis
+    proc = _start_jog(port, "0.2")
+    assert proc.stdout is not None
+    assert proc.stdout.readline().startswith("connected")
+    time.sleep(0.8)
+    os.kill(chassis_pid, signal.SIGUSR1)
+    out, _ = proc.communicate(timeout=10)
+    status = [ln for ln in out.splitlines() if ln.startswith("t=")]
+    assert "STALE" not in status[0]  # the first line, before the silence
+    assert "[STALE: no feedback from the base" in status[-1]
+
+
+def test_the_clamp_is_said_before_anything_is_driven() -> None:
+    result, _ = _jog(
+        "--base", "serial", "--port", "/dev/ttyUSB-none", "--vx", "5", "--duration-s", "1"
+    )
+    lines = result.stderr.splitlines()
+    assert lines[0] == "clamped to the robot's limits: vx=+0.800 vy=+0.000 m/s wz=+0.000 rad/s"
+    assert any(line.startswith("connecting to the serial base") for line in lines[1:])
+
+
+def test_a_missing_serial_port_is_bad_input() -> None:
+    result, _ = _jog("--base", "serial", "--port", "/dev/ttyUSB-none", "--duration-s", "1")
+    assert result.returncode == 2
+    assert "cannot open serial port /dev/ttyUSB-none" in result.stderr
 
 
 def test_jog_exits_3_within_2_s_when_nothing_answers() -> None:

@@ -19,6 +19,9 @@ FEEDBACK_PERIOD_S = 0.5
 COMMAND_PERIOD_S = 0.05  # refresh well inside the 0.5 s command watchdog
 LOOP_PERIOD_S = 0.002
 TAIL_S = 0.1  # keep ticking after the final zero so the zero frames go out
+SETTLE_S = 1.0  # at most this long after the zero for the base to report rest
+REST_M_S = 0.0005  # below the feedback resolution (1 mm/s, 1 mrad/s): at rest
+STALE_AFTER_S = 0.3  # feedback older than this is marked stale (the base sends it at 50 Hz)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -54,21 +57,41 @@ def _options(args: argparse.Namespace) -> dict[str, Any]:
     return {"interface": args.interface, "channel": args.channel, "bitrate": args.bitrate}
 
 
-def format_state(t_s: float, state: BaseState) -> str:
-    from testbench.hal.constants import MODE_NAMES
+def mode_name(mode: int | None) -> str:
+    """HEX-STD's mode byte for a person: mode 2 ("CAN" in the protocol) is external command,
+    the same over CAN and over the serial link."""
+    from testbench.hal.constants import MODE_CAN, MODE_NAMES
 
+    if mode == MODE_CAN:
+        return "command"
+    return str(MODE_NAMES.get(mode, mode)) if mode is not None else "?"
+
+
+def format_state(t_s: float, state: BaseState, now_s: float | None = None) -> str:
+    """One feedback line; `now_s` (the clock's time) marks feedback older than STALE_AFTER_S."""
     tw, od = state.twist, state.odom
     battery = f"{state.battery_v:.1f} V" if state.battery_v is not None else "?"
     errors = ", ".join(state.errors) or "none"
-    return (
+    line = (
         f"t={t_s:5.2f} s  speed vx={tw.vx:+.3f} vy={tw.vy:+.3f} m/s wz={tw.wz:+.3f} rad/s"
         f"  odom x={od.x:+.3f} y={od.y:+.3f} m yaw={math.degrees(od.yaw):+.1f} deg"
-        f"  battery {battery}  mode {MODE_NAMES.get(state.mode, state.mode)}  errors {errors}"
+        f"  battery {battery}  mode {mode_name(state.mode)}  errors {errors}"
     )
+    age_s = None if now_s is None else now_s - state.stamp_s
+    if not state.online or (age_s is not None and age_s > STALE_AFTER_S):
+        old = f" {age_s:.1f} s old" if age_s is not None else ""
+        line = f"{line}  [STALE: no feedback from the base, values{old}]"
+    return line
+
+
+def _at_rest(driver: Any) -> bool:
+    tw = driver.state().twist
+    return max(abs(tw.vx), abs(tw.vy), abs(tw.wz)) < REST_M_S
 
 
 def run(args: argparse.Namespace) -> int:
     from testbench.hal import open_base
+    from testbench.hal.base import clamp_twist
     from testbench.hal.clock import MonotonicClock
 
     for name in ("vx", "vy", "wz", "duration_s"):
@@ -78,6 +101,15 @@ def run(args: argparse.Namespace) -> int:
         raise BadInputError("--duration-s must be > 0")
     options = _options(args)
     facts = _facts()
+    wanted = Twist(args.vx, args.vy, args.wz)
+    twist = clamp_twist(wanted, facts.spec)
+    if twist != wanted:
+        print(
+            f"clamped to the robot's limits: vx={twist.vx:+.3f} vy={twist.vy:+.3f} m/s"
+            f" wz={twist.wz:+.3f} rad/s",
+            file=sys.stderr,
+            flush=True,
+        )
     where = options.get("port") or f"{args.interface}:{args.channel}"
     print(f"connecting to the {args.base} base on {where} ...", file=sys.stderr, flush=True)
     clock = MonotonicClock()
@@ -90,14 +122,14 @@ def run(args: argparse.Namespace) -> int:
         **options,
     )
     try:
-        wanted = Twist(args.vx, args.vy, args.wz)
-        twist = driver.clamp(wanted)
-        if twist != wanted:
-            print(f"clamped to the robot's limits: {twist}", file=sys.stderr)
         while not driver.ready:  # the driver raises DriverError if the base never answers
             driver.tick()
             time.sleep(LOOP_PERIOD_S)
-        print(f"connected to base 0x{driver.device_id:08X}: enabled, CAN mode", flush=True)
+        print(
+            f"connected to base 0x{driver.device_id:08X} over {args.base}: enabled,"
+            " external command mode",
+            flush=True,
+        )
         start = clock.now_s()
         next_command = start
         next_feedback = start + FEEDBACK_PERIOD_S
@@ -107,15 +139,17 @@ def run(args: argparse.Namespace) -> int:
                 next_command += COMMAND_PERIOD_S
             driver.tick()
             if now >= next_feedback:
-                print(format_state(now - start, driver.state()), flush=True)
+                print(format_state(now - start, driver.state(), now), flush=True)
                 next_feedback += FEEDBACK_PERIOD_S
             time.sleep(LOOP_PERIOD_S)
         driver.send(Twist())
         stop_at = clock.now_s() + TAIL_S
-        while clock.now_s() < stop_at:
+        settle_by = stop_at + SETTLE_S
+        while (now := clock.now_s()) < stop_at or (now < settle_by and not _at_rest(driver)):
             driver.tick()
             time.sleep(LOOP_PERIOD_S)
-        print("stopped: " + format_state(clock.now_s() - start, driver.state()), flush=True)
+        head = "stopped: " if _at_rest(driver) else "zero commanded, still moving: "
+        print(head + format_state(now - start, driver.state(), now), flush=True)
     finally:
         driver.close()
     return 0
