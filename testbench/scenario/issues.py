@@ -129,15 +129,18 @@ def dotted(path: Path_) -> str:
     return ".".join(str(p) for p in path)
 
 
-def show(value: Any) -> str:
-    """A value as an error message quotes it (containers by kind, not by content)."""
+def show(value: Any, max_chars: int = 60) -> str:
+    """A value as an error message quotes it (containers by kind, long text cut short)."""
     if isinstance(value, dict):
         return "a mapping"
     if isinstance(value, list):
         return "a list"
     if value is None:
         return "nothing"
-    return repr(value)
+    if isinstance(value, str) and len(value) > max_chars:
+        return f"{value[:max_chars]!r}... ({len(value)} characters)"
+    text = repr(value)
+    return text if len(text) <= max_chars else f"{text[:max_chars]}..."
 
 
 __all__ = [

@@ -26,12 +26,19 @@ from testbench.scenario.issues import (
     in_line_order,
     key_issue,
     literal_options,
-    read_reason,
     value_issue,
 )
 from testbench.scenario.models import FAULT_TYPES, FORMAT, Scenario, did_you_mean
 from testbench.scenario.overrides import Override, OverrideError, apply_overrides, parse_override
-from testbench.scenario.source import Issue, Path_, Source, YamlSyntaxError, parse_yaml
+from testbench.scenario.source import (
+    Issue,
+    Path_,
+    Source,
+    SourceReadError,
+    YamlSyntaxError,
+    parse_yaml,
+    read_source_text,
+)
 
 log = logging.getLogger(__name__)
 
@@ -50,10 +57,9 @@ def load_scenario(path: str | Path, overrides: Sequence[str] = ()) -> Scenario:
     """Read, validate and check one scenario file; raise ScenarioError (exit 2) if unusable."""
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        issue = Issue((), None, f"cannot read: {read_reason(exc)}")
-        raise ScenarioLoadError(str(p), [issue], []) from exc
+        text = read_source_text(p)
+    except SourceReadError as exc:
+        raise ScenarioLoadError(str(p), [Issue((), exc.line, exc.message)], []) from exc
     scenario = parse_scenario(text, str(p), overrides)
     scenario._source_path = p
     return scenario

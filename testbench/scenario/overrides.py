@@ -2,7 +2,8 @@
 
 `agent.ablation=no_backtracking`, `agent.params.exclusion_radius_m=0.8`, `goal.radius=3`,
 `faults.0.probability=0.2`. Values are parsed as YAML (so `3` is a number, `true` a boolean,
-`[1, 2]` a list). Missing mappings on the way are created; list indexes must exist.
+`[1, 2]` a list) by the reader of scenario files, with its bounds. Missing mappings on the way
+are created; list indexes must exist.
 """
 
 from __future__ import annotations
@@ -12,9 +13,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-import yaml
-
-from testbench.scenario.source import Path_
+from testbench.scenario.source import Path_, YamlSyntaxError, parse_yaml
 
 
 class OverrideError(Exception):
@@ -38,9 +37,9 @@ def parse_override(text: str) -> Override:
     if any(not p for p in parts):
         raise OverrideError(f"--set {text}: '{key}' has an empty part")
     try:
-        value = yaml.safe_load(raw) if raw.strip() else None
-    except yaml.YAMLError as exc:
-        raise OverrideError(f"--set {text}: the value is not valid YAML ({exc})") from exc
+        value = parse_yaml(raw).data if raw.strip() else None
+    except YamlSyntaxError as exc:
+        raise OverrideError(f"--set {text}: the value is not valid YAML ({exc.message})") from exc
     path: list[str | int] = [int(p) if p.isdigit() else p for p in parts]
     return Override(text, tuple(path), value)
 
