@@ -9,6 +9,7 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import enum
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -174,11 +175,13 @@ def _coerce(name: str, type_name: str, value: Any) -> Any:
                 return value.lower() in ("true", "1")
             raise ValueError
         if type_name == "float":
-            if isinstance(value, bool):
+            if isinstance(value, bool) or not math.isfinite(float(value)):
                 raise ValueError
             return float(value)
         if type_name == "int":
             if isinstance(value, bool) or (isinstance(value, float) and not value.is_integer()):
+                raise ValueError
+            if int(value) < 0:  # every int field is a count or a seed
                 raise ValueError
             return int(value)
         if type_name == "str":
@@ -187,11 +190,17 @@ def _coerce(name: str, type_name: str, value: Any) -> Any:
             return value
         if type_name == "Ablation":
             return Ablation(value)
-    except ValueError:
+    except (ValueError, TypeError, OverflowError):  # a list for a number, 1e400 as an int, ...
         pass
     else:
         return value
     if type_name == "Ablation":
         allowed = ", ".join(a.value for a in Ablation)
         raise ConfigError(f"agent parameter '{name}': '{value}' is not one of {allowed}")
-    raise ConfigError(f"agent parameter '{name}' must be a {type_name}, got {value!r}")
+    what = {"float": "finite float", "int": "whole number >= 0"}.get(type_name, type_name)
+    raise ConfigError(f"agent parameter '{name}' must be a {what}, got {_shown(value)}")
+
+
+def _shown(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else f"{text[:60]}..."

@@ -66,7 +66,7 @@ def test_set_creates_missing_mappings(path: Path) -> None:
         (
             "agent.params.max_solutions=2.5",
             r"--set agent\.params\.max_solutions=2\.5: "
-            r"agent parameter 'max_solutions' must be a int",
+            r"agent parameter 'max_solutions' must be a whole number >= 0",
         ),
         ("faults.5.probability=0.1", r"--set faults\.5\.probability=0\.1: faults has 2 entries"),
         ("goal.radius.x=1", r"'goal\.radius' is a single value"),
