@@ -89,6 +89,10 @@ def value_issue(
     what = expected.get(kind)
     if what:
         return Issue(loc, source.line_of(loc), f"{where}: expected {what}, got {show(value)}")
+    if kind == "string_too_long" and isinstance(value, str):
+        limit = ctx.get("max_length")
+        msg = f"{where}: {len(value)} characters, at most {limit} are allowed"
+        return Issue(loc, source.line_of(loc), msg)
     msg = str(err["msg"]).replace("Input should be", "must be")
     if (
         isinstance(value, int | float | str)

@@ -15,9 +15,14 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from gcvln.config import AgentConfig
-from gcvln.errors import ConfigError
 from testbench.errors import BadInputError, ScenarioError
+from testbench.scenario.bounds import (
+    check_agent_params,
+    check_camera_rate,
+    check_coordinates,
+    check_objects_in_rooms,
+    check_world_size,
+)
 from testbench.scenario.issues import (
     dedupe,
     document_path,
@@ -128,22 +133,23 @@ def check_scenario(scenario: Scenario, source: Source) -> list[Issue]:
     except BadInputError as exc:
         add(("robot", "model"), str(exc))
         robot = None
-    for name, value in scenario.agent.params.items():
-        try:
-            AgentConfig().with_params({name: value})
-        except ConfigError as exc:
-            add(("agent", "params", name), str(exc))
+    check_agent_params(scenario.agent.params, add)
+    check_camera_rate(scenario, add)
+    coordinates_ok = check_coordinates(scenario, add)
     world = scenario.world
-    if world is None:
+    if world is None or not coordinates_ok:
         return issues
     names = [r.name for r in world.rooms if r.name]
     for i, room in enumerate(world.rooms):
         if room.name and names.count(room.name) > 1:
             add(("world", "rooms", i, "name"), f"two rooms are called '{room.name}'")
+    check_objects_in_rooms(world, add)
     try:
         layout = build_layout(world)
     except LayoutError as exc:
         add(exc.where, str(exc))
+        return issues
+    if not check_world_size(world, layout, add):
         return issues
     start, goal = scenario.robot.start.at, scenario.goal.at
     if not layout.in_world(start):
@@ -194,6 +200,17 @@ def check_scenario(scenario: Scenario, source: Source) -> list[Issue]:
 # pydantic errors -> issues
 
 
+# Errors raised by the models' own validators: their message is the whole story.
+_OWN_MESSAGES = (
+    "unknown_class",
+    "unknown_label",
+    "empty_instruction",
+    "instruction_too_long",
+    "room_order",
+    "wall_length",
+)
+
+
 def _issue(err: Any, source: Source, data: Any) -> Issue:
     loc = document_path(tuple(err["loc"]), data, tag_key="type")
     kind = err["type"]
@@ -215,7 +232,7 @@ def _issue(err: Any, source: Source, data: Any) -> Issue:
         hint = did_you_mean(str(value), options) if isinstance(value, str) else ""
         msg = f"{where}: {value!r} is not one of {', '.join(options)}{hint}"
         return Issue(loc, source.line_of(loc), msg)
-    if kind in ("unknown_class", "unknown_label", "empty_instruction", "room_order", "wall_length"):
+    if kind in _OWN_MESSAGES:
         return Issue(loc, source.line_of(loc), f"{where}: {err['msg']}" if where else err["msg"])
     return value_issue(err, loc, source)
 

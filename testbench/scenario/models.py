@@ -23,6 +23,7 @@ from pydantic import (
 from pydantic_core import PydanticCustomError
 
 from gcvln.config import Ablation, AgentConfig
+from gcvln.instruction.base import MAX_INSTRUCTION_CHARS
 from testbench.world.assets import default_catalogue
 
 if TYPE_CHECKING:
@@ -31,6 +32,20 @@ if TYPE_CHECKING:
     from testbench.world.layout import Layout
 
 FORMAT = "testbench/v1"
+
+# Bounds of values `run` would refuse or choke on (docs/scenario-format.md, "Bounds").
+NAME_MAX_CHARS = 100  # the name starts the run's folder name
+CAMERA_MIN_PX = (16, 10)  # width, height
+CAMERA_MAX_PX = (1920, 1200)
+CAMERA_MAX_RATE_HZ = 240.0  # the physics rate: a camera rate must divide it
+MAX_HEIGHT_M = 100.0  # walls and objects
+MAX_TIME_S = 3600.0  # limits.time_s: one simulated hour
+MAX_DISTANCE_M = 10_000.0  # limits.distance_m
+MAX_DRIFT_PER_M = 1.0  # pose drift, nominal or as a fault: a metre of error per metre driven
+MAX_DEPTH_SIGMA_M = 1.0  # extra depth noise at 2 m
+MAX_FALSE_POSITIVES_PER_FRAME = 10.0
+MAX_LATENCY_S = 10.0
+MAX_PUSH_N = 2000.0  # per component of a push's force
 
 Num = Annotated[float, Strict()]
 Int = Annotated[int, Strict()]
@@ -42,8 +57,14 @@ NonNegative = Annotated[float, Strict(), Field(ge=0.0)]
 Vec2 = tuple[Num, Num]
 Vec3 = tuple[Num, Num, Num]
 Color = tuple[Unit, Unit, Unit]
-Size3 = tuple[Positive, Positive, Positive]
+Height = Annotated[float, Strict(), Field(gt=0.0, le=MAX_HEIGHT_M)]
+Size3 = tuple[Positive, Positive, Height]
 Probability = Unit
+Drift = Annotated[float, Strict(), Field(ge=0.0, le=MAX_DRIFT_PER_M)]
+Force = Annotated[float, Strict(), Field(ge=-MAX_PUSH_N, le=MAX_PUSH_N)]
+DepthSigma = Annotated[float, Strict(), Field(ge=0.0, le=MAX_DEPTH_SIGMA_M)]
+FalsePositiveRate = Annotated[float, Strict(), Field(ge=0.0, le=MAX_FALSE_POSITIVES_PER_FRAME)]
+Latency = Annotated[float, Strict(), Field(ge=0.0, le=MAX_LATENCY_S)]
 
 
 def did_you_mean(name: str, options: list[str] | tuple[str, ...]) -> str:
@@ -106,7 +127,7 @@ class Wall(StrictModel):
     from_: Vec2 = Field(alias="from", description="one end [x, y], m")
     to: Vec2 = Field(description="the other end [x, y], m")
     thickness: Positive = Field(0.1, description="m")
-    height: Positive | None = Field(None, description="m; default the world's wall_height")
+    height: Height | None = Field(None, description="m; default the world's wall_height")
 
     @model_validator(mode="after")
     def _not_point(self) -> Wall:
@@ -151,7 +172,7 @@ class World(StrictModel):
     doors: list[Door] = Field(default_factory=list, description="openings in walls")
     walls: list[Wall] = Field(default_factory=list, description="extra wall segments")
     objects: list[WorldObject] = Field(default_factory=list, description="placed objects")
-    wall_height: Positive = Field(2.5, description="height of generated walls, m")
+    wall_height: Height = Field(2.5, description="height of generated walls, m")
     floor_color: Color = Field((0.8, 0.8, 0.8), description="RGB in 0..1")
 
 
@@ -179,16 +200,26 @@ class Goal(StrictModel):
 class Limits(StrictModel):
     """Budgets that end a run (stop_reason time_limit or distance_limit)."""
 
-    time_s: Positive = Field(300.0, description="simulated seconds before giving up")
-    distance_m: Positive = Field(100.0, description="longest drive before giving up, m")
+    time_s: Annotated[float, Strict(), Field(gt=0.0, le=MAX_TIME_S)] = Field(
+        300.0, description="simulated seconds before giving up"
+    )
+    distance_m: Annotated[float, Strict(), Field(gt=0.0, le=MAX_DISTANCE_M)] = Field(
+        100.0, description="longest drive before giving up, m"
+    )
 
 
 class CameraSettings(StrictModel):
     """The RGB-D camera's nominal model (defaults: robot.yaml preset sim_default)."""
 
-    width: Annotated[int, Strict(), Field(gt=0)] = Field(320, description="pixels")
-    height: Annotated[int, Strict(), Field(gt=0)] = Field(200, description="pixels")
-    rate_hz: Positive = Field(5.0, description="frames per simulated second")
+    width: Annotated[int, Strict(), Field(ge=CAMERA_MIN_PX[0], le=CAMERA_MAX_PX[0])] = Field(
+        320, description="pixels"
+    )
+    height: Annotated[int, Strict(), Field(ge=CAMERA_MIN_PX[1], le=CAMERA_MAX_PX[1])] = Field(
+        200, description="pixels"
+    )
+    rate_hz: Annotated[float, Strict(), Field(gt=0.0, le=CAMERA_MAX_RATE_HZ)] = Field(
+        5.0, description="frames per simulated second; must divide the physics rate (240 Hz)"
+    )
     depth_noise: Bool = Field(
         True, description="the preset's nominal stereo depth noise; false = exact depth"
     )
@@ -197,7 +228,7 @@ class CameraSettings(StrictModel):
 class PoseSettings(StrictModel):
     """The pose sensor's nominal model (default: the T265 drift in robot.yaml)."""
 
-    drift_per_m: NonNegative = Field(0.01, description="nominal drift, metres per metre driven")
+    drift_per_m: Drift = Field(0.01, description="nominal drift, metres per metre driven")
 
 
 class Sensors(StrictModel):
@@ -253,14 +284,14 @@ class DepthNoise(_Fault):
     """Extra depth noise, growing with z^2."""
 
     type: Literal["depth_noise"]
-    sigma_at_2m: NonNegative = Field(description="extra depth noise at 2 m, m; grows with z^2")
+    sigma_at_2m: DepthSigma = Field(description="extra depth noise at 2 m, m; grows with z^2")
 
 
 class OdometryDrift(_Fault):
     """Extra pose drift."""
 
     type: Literal["odometry_drift"]
-    per_m: NonNegative = Field(description="extra drift, metres per metre driven")
+    per_m: Drift = Field(description="extra drift, metres per metre driven")
 
 
 class DetectorMiss(_Fault):
@@ -274,7 +305,7 @@ class DetectorFalsePositive(_Fault):
     """Detections of objects that are not there."""
 
     type: Literal["detector_false_positive"]
-    rate_per_frame: NonNegative = Field(description="expected false detections per frame")
+    rate_per_frame: FalsePositiveRate = Field(description="expected false detections per frame")
     label: Str = Field(description="the label the false detections get")
 
     _label = field_validator("label")(_known_label)
@@ -297,14 +328,14 @@ class CommandLatency(_Fault):
     """Velocity commands reach the base late."""
 
     type: Literal["command_latency"]
-    latency_s: NonNegative
+    latency_s: Latency
 
 
 class Push(_Fault):
     """A force on the robot's base (world frame)."""
 
     type: Literal["push"]
-    force: Vec3 = Field(description="[x, y, z] in the world frame, N")
+    force: tuple[Force, Force, Force] = Field(description="[x, y, z] in the world frame, N")
 
 
 class SensorStop(_Fault):
@@ -373,7 +404,7 @@ class Scenario(StrictModel):
     """One scenario file of format testbench/v1, validated."""
 
     format: Literal["testbench/v1"] = Field(description="always testbench/v1")
-    name: Annotated[str, Strict(), Field(pattern=r"^[a-z0-9_-]+$")]
+    name: Annotated[str, Strict(), Field(pattern=r"^[a-z0-9_-]+$", max_length=NAME_MAX_CHARS)]
     description: Str = ""
     seed: Annotated[int, Strict(), Field(ge=0)] = Field(
         0, description="every random draw derives from it"
@@ -401,9 +432,16 @@ class Scenario(StrictModel):
 
     @field_validator("instruction")
     @classmethod
-    def _not_empty(cls, value: str) -> str:
-        if not value.strip():
+    def _usable_instruction(cls, value: str) -> str:
+        text = value.strip()
+        if not text:
             raise PydanticCustomError("empty_instruction", "the instruction is empty", {})
+        if len(text) > MAX_INSTRUCTION_CHARS:  # the decomposers refuse it at run time
+            raise PydanticCustomError(
+                "instruction_too_long",
+                "the instruction has {n} characters, at most {limit} are allowed",
+                {"n": len(text), "limit": MAX_INSTRUCTION_CHARS},
+            )
         return value
 
     def seed_for(self, stream: str) -> int:
