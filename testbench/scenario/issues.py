@@ -89,6 +89,10 @@ def value_issue(
     what = expected.get(kind)
     if what:
         return Issue(loc, source.line_of(loc), f"{where}: expected {what}, got {show(value)}")
+    if kind == "string_too_long" and isinstance(value, str):
+        limit = ctx.get("max_length")
+        msg = f"{where}: {len(value)} characters, at most {limit} are allowed"
+        return Issue(loc, source.line_of(loc), msg)
     msg = str(err["msg"]).replace("Input should be", "must be")
     if (
         isinstance(value, int | float | str)
@@ -129,15 +133,18 @@ def dotted(path: Path_) -> str:
     return ".".join(str(p) for p in path)
 
 
-def show(value: Any) -> str:
-    """A value as an error message quotes it (containers by kind, not by content)."""
+def show(value: Any, max_chars: int = 60) -> str:
+    """A value as an error message quotes it (containers by kind, long text cut short)."""
     if isinstance(value, dict):
         return "a mapping"
     if isinstance(value, list):
         return "a list"
     if value is None:
         return "nothing"
-    return repr(value)
+    if isinstance(value, str) and len(value) > max_chars:
+        return f"{value[:max_chars]!r}... ({len(value)} characters)"
+    text = repr(value)
+    return text if len(text) <= max_chars else f"{text[:max_chars]}..."
 
 
 __all__ = [

@@ -15,9 +15,14 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from gcvln.config import AgentConfig
-from gcvln.errors import ConfigError
 from testbench.errors import BadInputError, ScenarioError
+from testbench.scenario.bounds import (
+    check_agent_params,
+    check_camera_rate,
+    check_coordinates,
+    check_objects_in_rooms,
+    check_world_size,
+)
 from testbench.scenario.issues import (
     dedupe,
     document_path,
@@ -26,12 +31,19 @@ from testbench.scenario.issues import (
     in_line_order,
     key_issue,
     literal_options,
-    read_reason,
     value_issue,
 )
 from testbench.scenario.models import FAULT_TYPES, FORMAT, Scenario, did_you_mean
 from testbench.scenario.overrides import Override, OverrideError, apply_overrides, parse_override
-from testbench.scenario.source import Issue, Path_, Source, YamlSyntaxError, parse_yaml
+from testbench.scenario.source import (
+    Issue,
+    Path_,
+    Source,
+    SourceReadError,
+    YamlSyntaxError,
+    parse_yaml,
+    read_source_text,
+)
 
 log = logging.getLogger(__name__)
 
@@ -50,10 +62,9 @@ def load_scenario(path: str | Path, overrides: Sequence[str] = ()) -> Scenario:
     """Read, validate and check one scenario file; raise ScenarioError (exit 2) if unusable."""
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        issue = Issue((), None, f"cannot read: {read_reason(exc)}")
-        raise ScenarioLoadError(str(p), [issue], []) from exc
+        text = read_source_text(p)
+    except SourceReadError as exc:
+        raise ScenarioLoadError(str(p), [Issue((), exc.line, exc.message)], []) from exc
     scenario = parse_scenario(text, str(p), overrides)
     scenario._source_path = p
     return scenario
@@ -122,22 +133,23 @@ def check_scenario(scenario: Scenario, source: Source) -> list[Issue]:
     except BadInputError as exc:
         add(("robot", "model"), str(exc))
         robot = None
-    for name, value in scenario.agent.params.items():
-        try:
-            AgentConfig().with_params({name: value})
-        except ConfigError as exc:
-            add(("agent", "params", name), str(exc))
+    check_agent_params(scenario.agent.params, add)
+    check_camera_rate(scenario, add)
+    coordinates_ok = check_coordinates(scenario, add)
     world = scenario.world
-    if world is None:
+    if world is None or not coordinates_ok:
         return issues
     names = [r.name for r in world.rooms if r.name]
     for i, room in enumerate(world.rooms):
         if room.name and names.count(room.name) > 1:
             add(("world", "rooms", i, "name"), f"two rooms are called '{room.name}'")
+    check_objects_in_rooms(world, add)
     try:
         layout = build_layout(world)
     except LayoutError as exc:
         add(exc.where, str(exc))
+        return issues
+    if not check_world_size(world, layout, add):
         return issues
     start, goal = scenario.robot.start.at, scenario.goal.at
     if not layout.in_world(start):
@@ -188,6 +200,17 @@ def check_scenario(scenario: Scenario, source: Source) -> list[Issue]:
 # pydantic errors -> issues
 
 
+# Errors raised by the models' own validators: their message is the whole story.
+_OWN_MESSAGES = (
+    "unknown_class",
+    "unknown_label",
+    "empty_instruction",
+    "instruction_too_long",
+    "room_order",
+    "wall_length",
+)
+
+
 def _issue(err: Any, source: Source, data: Any) -> Issue:
     loc = document_path(tuple(err["loc"]), data, tag_key="type")
     kind = err["type"]
@@ -209,7 +232,7 @@ def _issue(err: Any, source: Source, data: Any) -> Issue:
         hint = did_you_mean(str(value), options) if isinstance(value, str) else ""
         msg = f"{where}: {value!r} is not one of {', '.join(options)}{hint}"
         return Issue(loc, source.line_of(loc), msg)
-    if kind in ("unknown_class", "unknown_label", "empty_instruction", "room_order", "wall_length"):
+    if kind in _OWN_MESSAGES:
         return Issue(loc, source.line_of(loc), f"{where}: {err['msg']}" if where else err["msg"])
     return value_issue(err, loc, source)
 
