@@ -2,7 +2,8 @@
 
 Replay reads the JSON evaluation topics the recorder writes (/eval/pose, /eval/collision,
 /eval/plan, /eval/stop) plus the metadata and attachments, so it needs no protobuf; the Foxglove
-topics can be decoded too (read_topic) for inspection. Paths are in the map frame, metres.
+topics can be decoded too (read_topic, through testbench.recording.read_messages) for
+inspection. Paths are in the map frame, metres.
 """
 
 from __future__ import annotations
@@ -10,7 +11,7 @@ from __future__ import annotations
 import json
 import logging
 import math
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -19,6 +20,7 @@ import numpy as np
 
 from gcvln.types import FloatArray, Pose2D
 from testbench.errors import BadInputError
+from testbench.recording import check_mcap_file, read_messages
 from testbench.runner.foxglove_geometry import pose2d_matrix
 from testbench.runner.metrics import EpisodeMetrics, GoalDistance, episode_metrics
 from testbench.runner.recording_messages import PlanSnapshot
@@ -40,7 +42,6 @@ if TYPE_CHECKING:
 log = logging.getLogger(__name__)
 
 AGENT_STOPS = ("stopped", "search_bound")  # the agent's own stop (method.md section 8)
-_MAGIC = b"\x89MCAP0\r\n"
 
 
 @dataclass(frozen=True)
@@ -144,16 +145,6 @@ def plan_in_map(plan: PlanSnapshot, map_from_odom: FloatArray) -> PlanSnapshot:
 # reading
 
 
-def _check_file(path: Path) -> None:
-    if not path.exists():
-        raise BadInputError(f"{path}: no such file")
-    if not path.is_file():
-        raise BadInputError(f"{path}: not a file")
-    with path.open("rb") as handle:
-        if handle.read(len(_MAGIC)) != _MAGIC:
-            raise BadInputError(f"{path}: not an MCAP file")
-
-
 def read_recording(path: Path | str) -> Recording:
     """Read a run.mcap written by EpisodeRecorder. Raises BadInputError for a missing file, a
     file that is not MCAP, or a recording without the embedded scenario. A file cut short (the
@@ -163,7 +154,7 @@ def read_recording(path: Path | str) -> Recording:
     from mcap.stream_reader import StreamReader
 
     path = Path(path)
-    _check_file(path)
+    check_mcap_file(path)
     schemas: dict[int, str] = {}
     channels: dict[int, tuple[str, int]] = {}
     counts: dict[str, int] = {}
@@ -255,35 +246,9 @@ def _pose_sample(body: Mapping[str, Any]) -> PoseSample:
 
 def read_topic(path: Path | str, topic: str) -> Iterator[tuple[float, Any]]:
     """(t_s, message) of one topic in log-time order: protobuf topics decoded into protobuf
-    messages (needs the `protobuf` package), JSON topics into dicts."""
-    from mcap.reader import make_reader
-
-    path = Path(path)
-    _check_file(path)
-    classes: dict[int, Callable[[bytes], Any]] = {}
-    with path.open("rb") as handle:
-        reader = make_reader(handle)
-        for schema, channel, message in reader.iter_messages(topics=[topic], log_time_order=True):
-            if channel.message_encoding == "json":
-                yield message.log_time / 1e9, json.loads(message.data)
-                continue
-            if schema is None or schema.encoding != "protobuf":
-                yield message.log_time / 1e9, bytes(message.data)
-                continue
-            if schema.id not in classes:
-                classes[schema.id] = _protobuf_parser(schema.name, schema.data)
-            yield message.log_time / 1e9, classes[schema.id](message.data)
-
-
-def _protobuf_parser(name: str, descriptor_set: bytes) -> Callable[[bytes], Any]:
-    from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
-
-    files = descriptor_pb2.FileDescriptorSet.FromString(descriptor_set)
-    pool = descriptor_pool.DescriptorPool()
-    for proto in files.file:
-        pool.Add(proto)
-    cls = message_factory.GetMessageClass(pool.FindMessageTypeByName(name))
-    return cls.FromString
+    messages (mcap-protobuf-support), JSON topics into dicts."""
+    for _, log_time_ns, message in read_messages(path, [topic]):
+        yield log_time_ns / 1e9, message
 
 
 # ---------------------------------------------------------------------------------------------
