@@ -1,7 +1,7 @@
 """The files a run leaves behind: result.json, run.mcap (unless --no-record), topdown.png.
 
 The recording adapter moves what the runner sees each control step (ground-truth and odometry
-poses, camera frames, collisions, bus frames) and what the agent exposes (decision events,
+poses, camera frames, velocity commands, collisions, bus frames) and what the agent exposes (decision events,
 its map, object instances and plan, when it offers those views) into the episode recorder.
 """
 
@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from gcvln.types import Pose2D, PoseStamped, RgbdFrame
+from gcvln.types import Pose2D, PoseStamped, RgbdFrame, Twist
 from testbench.runner.context import EpisodeContext
 from testbench.runner.episode import EpisodeTrace, RunOptions
 from testbench.runner.result import Result
@@ -49,6 +49,8 @@ class EpisodeRecording:
         rec = self.recorder
         true_pose = sim.true_pose()
         rec.record_pose(t_s, true_pose, pose.pose if pose is not None else None)
+        # what the runner sends: the agent's twist, zero for a stop (the base is zeroed then)
+        rec.record_command(t_s, action if isinstance(action, Twist) else Twist())
         self._samples += 1
         self._last = true_pose
         while self._collisions < sim.collisions:

@@ -5,7 +5,8 @@ Topics (design.md): /camera/color (foxglove.CompressedImage, jpeg), /camera/dept
 (foxglove.FrameTransforms: map -> odom -> base_link -> camera), /robot/pose (foxglove.PoseInFrame,
 ground truth in map), /map (foxglove.Grid, the agent's occupancy: int8 -1 unknown, 0 free,
 100 occupied), /objects and /plan (foxglove.SceneUpdate), /agent/events (foxglove.Log, JSON
-text), /base/frames (JSON: stamp_s, direction, id, data hex).
+text), /base/frames (JSON: stamp_s, direction, id, data hex), /cmd_vel (JSON: the velocity
+command of each control step, base_link).
 
 What replay needs is also written as JSON topics, so reading it back needs no protobuf:
 /eval/pose (ground-truth pose in map and odometry pose per sample), /eval/collision (one
@@ -36,7 +37,7 @@ from foxglove import messages as fm
 from foxglove.mcap import MCAPCompression, MCAPWriteOptions
 
 from gcvln.geometry.grid import GridFrame
-from gcvln.types import CameraIntrinsics, Pose2D, RgbdFrame
+from gcvln.types import CameraIntrinsics, Pose2D, RgbdFrame, Twist
 from testbench.errors import BadInputError
 from testbench.lifetime import ClosesOnExit
 from testbench.runner.foxglove_geometry import (
@@ -76,6 +77,7 @@ from testbench.runner.recording_topics import (
     SCENARIO_ATTACHMENT,
     TOPIC_BASE_FRAMES,
     TOPIC_CALIBRATION,
+    TOPIC_CMD_VEL,
     TOPIC_COLOR,
     TOPIC_DEPTH,
     TOPIC_EVAL_COLLISION,
@@ -355,6 +357,14 @@ class EpisodeRecorder(ClosesOnExit):
                 f.stamp_s,
                 {"stamp_s": f.stamp_s, "direction": f.direction, "id": f.id, "data": f.data},
             )
+
+    def record_command(self, t_s: float, twist: Twist) -> None:
+        """The velocity command sent to the base at t_s (base_link: m/s, rad/s; zero for a stop)."""
+        self._log_json(
+            TOPIC_CMD_VEL,
+            t_s,
+            {"t_s": float(t_s), "vx": twist.vx, "vy": twist.vy, "wz": twist.wz},
+        )
 
     # -- the agent's state -------------------------------------------------------------------
 
@@ -704,6 +714,7 @@ __all__ = [
     "SCENARIO_ATTACHMENT",
     "TOPIC_BASE_FRAMES",
     "TOPIC_CALIBRATION",
+    "TOPIC_CMD_VEL",
     "TOPIC_COLOR",
     "TOPIC_DEPTH",
     "TOPIC_EVAL_COLLISION",

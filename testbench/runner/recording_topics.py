@@ -1,7 +1,7 @@
 """What a run.mcap holds: format and metadata names, frames, topics and the JSON topics' schemas.
 
-Topic and frame names follow design.md; the /eval/* and /base/frames topics are JSON with the
-schemas in JSON_SCHEMAS (so replay reads them back without protobuf).
+Topic and frame names follow design.md; the /eval/*, /base/frames and /cmd_vel topics are JSON
+with the schemas in JSON_SCHEMAS (so replay reads them back without protobuf).
 """
 
 from __future__ import annotations
@@ -29,6 +29,7 @@ TOPIC_OBJECTS = "/objects"
 TOPIC_PLAN = "/plan"
 TOPIC_EVENTS = "/agent/events"
 TOPIC_BASE_FRAMES = "/base/frames"
+TOPIC_CMD_VEL = "/cmd_vel"  # the velocity commanded each control step (base_link, m/s, rad/s)
 TOPIC_EVAL_POSE = "/eval/pose"
 TOPIC_EVAL_COLLISION = "/eval/collision"
 TOPIC_EVAL_PLAN = "/eval/plan"
@@ -51,6 +52,20 @@ JSON_SCHEMAS: dict[str, tuple[str, dict[str, Any]]] = {
                 "data": {"type": "string", "description": "payload bytes, lower-case hex"},
             },
             "required": ["stamp_s", "direction", "id", "data"],
+        },
+    ),
+    TOPIC_CMD_VEL: (
+        "testbench.Twist",
+        {
+            "type": "object",
+            "description": "velocity command in base_link: vx, vy in m/s, wz in rad/s",
+            "properties": {
+                "t_s": NUMBER_SCHEMA,
+                "vx": NUMBER_SCHEMA,
+                "vy": NUMBER_SCHEMA,
+                "wz": NUMBER_SCHEMA,
+            },
+            "required": ["t_s", "vx", "vy", "wz"],
         },
     ),
     TOPIC_EVAL_POSE: (

@@ -11,7 +11,7 @@ import numpy as np
 import numpy.typing as npt
 
 from gcvln.geometry.grid import GridFrame
-from gcvln.types import CameraIntrinsics, Pose2D, Pose3D, RgbdFrame
+from gcvln.types import CameraIntrinsics, Pose2D, Pose3D, RgbdFrame, Twist
 from testbench.runner.recorder import (
     Backtrack,
     EpisodeRecorder,
@@ -166,6 +166,8 @@ def record_synthetic(
             drift = 0.01 * t
             odom = Pose2D(x - 1.0 + drift, y - 2.0, yaw)
             rec.record_pose(t, truth, odom)
+            step_m = math.dist((x, y), driven[-1]) if driven else 0.0
+            rec.record_command(t, Twist(step_m * CONTROL_HZ, 0.0, 0.0))
             driven.append((x, y))
             if pending_collisions and t >= pending_collisions[0]:
                 pending_collisions.pop(0)

@@ -34,6 +34,7 @@ EXPECTED_SCHEMAS = {
     "/agent/events": "foxglove.Log",
     "/base/frames": "testbench.BusFrame",
     "/eval/pose": "testbench.PoseSample",
+    "/cmd_vel": "testbench.Twist",
 }
 
 
@@ -69,6 +70,7 @@ def test_message_counts_follow_the_rates(short_recording: tuple[Path, SyntheticE
     assert counts["/map"] == 7  # 0.5 Hz
     assert counts["/eval/collision"] == 2
     assert counts["/base/frames"] == 50
+    assert counts["/cmd_vel"] == ep.pose_samples  # one command per control step
     assert counts["/tf"] == ep.pose_samples + ep.color_frames
 
 
