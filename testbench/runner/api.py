@@ -28,14 +28,18 @@ def run_scenario(
     progress: Callable[[Progress], None] | None = None,
     source_text: str | None = None,
     overrides: Sequence[str] = (),
+    record_format: str = "mcap",
 ) -> Result:
-    """Run a loaded scenario; write result.json (and run.mcap, topdown.png) into out_dir."""
+    """Run a loaded scenario; write result.json (and run.mcap, topdown.png) into out_dir.
+    record_format "ros2" also converts run.mcap into a ROS 2 bag in out_dir/ros2/."""
     options = options or RunOptions()
     out = out_dir or default_out_dir(scenario.name)
     out.mkdir(parents=True, exist_ok=True)
     from testbench.runner.artefacts import ArtefactWriter
 
-    writer = ArtefactWriter(out, scenario, source_text, overrides, options, record)
+    writer = ArtefactWriter(
+        out, scenario, source_text, overrides, options, record, record_format=record_format
+    )
     result, trace, ctx = run_episode(
         scenario, options, progress=progress, recorder_factory=writer.recorder_factory
     )
@@ -47,11 +51,13 @@ def run_scenario(
 
 def run(path: str | Path, **overrides: Any) -> Result:
     """Run a scenario file. Keyword overrides are dotted scenario keys with `__` for dots
-    (agent__ablation="no_backtracking") or the run options seed, base, out_dir, record."""
+    (agent__ablation="no_backtracking") or the run options seed, base, out_dir, record,
+    record_format ("mcap" or "ros2")."""
     seed = overrides.pop("seed", None)
     base = overrides.pop("base", "sim")
     out_dir = overrides.pop("out_dir", None)
     record = bool(overrides.pop("record", True))
+    record_format = str(overrides.pop("record_format", "mcap"))
     sets = [f"{k.replace('__', '.')}={_yaml_scalar(v)}" for k, v in overrides.items()]
     scenario = load_scenario(path, sets)
     text = Path(path).read_text(encoding="utf-8")
@@ -62,6 +68,7 @@ def run(path: str | Path, **overrides: Any) -> Result:
         record,
         source_text=text,
         overrides=sets,
+        record_format=record_format,
     )
 
 

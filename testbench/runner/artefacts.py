@@ -1,8 +1,10 @@
-"""The files a run leaves behind: result.json, run.mcap (unless --no-record), topdown.png.
+"""The files a run leaves behind: result.json, run.mcap (unless --no-record), topdown.png, and
+with --record-format ros2 a ROS 2 bag of run.mcap in ros2/.
 
 The recording adapter moves what the runner sees each control step (ground-truth and odometry
-poses, camera frames, velocity commands, collisions, bus frames) and what the agent exposes (decision events,
-its map, object instances and plan, when it offers those views) into the episode recorder.
+poses, camera frames, velocity commands, collisions, bus frames) and what the agent exposes
+(decision events, its map, object instances and plan, when it offers those views) into the
+episode recorder.
 """
 
 from __future__ import annotations
@@ -24,6 +26,8 @@ from testbench.sim.simulation import Simulation
 log = logging.getLogger(__name__)
 
 AGENT_VIEW_PERIOD_S = 1.0  # plan and objects snapshots; the map is thinned by the recorder
+RECORD_FORMATS = ("mcap", "ros2")
+ROS2_BAG_DIR = "ros2"  # beside run.mcap, with --record-format ros2
 
 
 class EpisodeRecording:
@@ -118,7 +122,15 @@ class ArtefactWriter:
         overrides: Sequence[str],
         options: RunOptions,
         record: bool,
+        record_format: str = "mcap",
     ) -> None:
+        from testbench.errors import BadInputError
+
+        if record_format not in RECORD_FORMATS:
+            raise BadInputError(
+                f"unknown record format {record_format!r} ({', '.join(RECORD_FORMATS)})"
+            )
+        self.record_format = record_format
         self.out_dir = out_dir
         self.scenario = scenario
         self.source_text = source_text
@@ -156,6 +168,16 @@ class ArtefactWriter:
             self._draw(result, trace, ctx)
         except Exception:  # a picture must never cost the user the run's result
             log.exception("could not draw topdown.png")
+        if self.record and self.record_format == "ros2":
+            self._write_bag()
+
+    def _write_bag(self) -> None:
+        from testbench.runner.ros2_export import export_ros2
+
+        try:
+            export_ros2(self.out_dir / "run.mcap", self.out_dir / ROS2_BAG_DIR)
+        except Exception as exc:  # the bag is a copy: run.mcap and result.json stand
+            log.error("could not write the ROS 2 bag: %s: %s", type(exc).__name__, exc)
 
     def _draw(self, result: Result, trace: EpisodeTrace, ctx: EpisodeContext) -> None:
         from testbench.report.topdown import Outcome, TopdownData, draw_topdown

@@ -25,6 +25,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--realtime", action="store_true", help="pace to the wall clock")
     parser.add_argument("--no-record", action="store_true", help="do not write run.mcap")
     parser.add_argument(
+        "--record-format",
+        choices=("mcap", "ros2"),
+        default="mcap",
+        help="mcap: run.mcap (default); ros2: run.mcap and a ROS 2 bag of it in DIR/ros2/",
+    )
+    parser.add_argument(
         "--base",
         choices=("sim", "can", "serial"),
         default=None,
@@ -39,6 +45,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     if args.hardware and args.base:
         raise BadInputError("--hardware and --base exclude each other (the robot has one base)")
+    if args.no_record and args.record_format != "mcap":
+        raise BadInputError("--no-record and --record-format ros2 exclude each other")
+    if args.hardware and args.record_format != "mcap":
+        raise BadInputError(
+            "--record-format ros2 needs run.mcap, which runs on the robot do not write"
+        )
     if args.hardware:
         from testbench.runner.on_robot import run_on_robot
 
@@ -63,6 +75,7 @@ def run(args: argparse.Namespace) -> int:
             options,
             Path(args.out) if args.out else None,
             record=not args.no_record,
+            record_format=args.record_format,
             progress=line.update,
             source_text=path.read_text(encoding="utf-8"),
             overrides=args.overrides,
@@ -70,4 +83,15 @@ def run(args: argparse.Namespace) -> int:
     finally:
         line.close()
     print_result_table(result, sys.stdout)
+    if args.record_format == "ros2" and result.out_dir:
+        from testbench.runner.artefacts import ROS2_BAG_DIR
+
+        _say_bag(Path(result.out_dir) / ROS2_BAG_DIR)
     return exit_status(scenario.expect, result)
+
+
+def _say_bag(bag_dir: Path) -> None:
+    if (bag_dir / "metadata.yaml").is_file():
+        print(f"ROS 2 bag: {bag_dir} (ros2 bag play {bag_dir})")
+    else:
+        print(f"ROS 2 bag: not written (see the log above); run.mcap is in {bag_dir.parent}")
