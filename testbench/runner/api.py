@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from testbench.runner.episode import Progress, RunOptions, run_episode
+from testbench.runner.live import LiveOptions
 from testbench.runner.result import Result
 from testbench.scenario import Scenario, load_scenario
 
@@ -29,23 +30,35 @@ def run_scenario(
     source_text: str | None = None,
     overrides: Sequence[str] = (),
     record_format: str = "mcap",
+    live: LiveOptions | None = None,
 ) -> Result:
     """Run a loaded scenario; write result.json (and run.mcap, topdown.png) into out_dir.
-    record_format "ros2" also converts run.mcap into a ROS 2 bag in out_dir/ros2/."""
+    record_format "ros2" also converts run.mcap into a ROS 2 bag in out_dir/ros2/; `live`
+    serves the episode over the Foxglove WebSocket protocol while it runs."""
     options = options or RunOptions()
     out = out_dir or default_out_dir(scenario.name)
     out.mkdir(parents=True, exist_ok=True)
     from testbench.runner.artefacts import ArtefactWriter
 
     writer = ArtefactWriter(
-        out, scenario, source_text, overrides, options, record, record_format=record_format
+        out,
+        scenario,
+        source_text,
+        overrides,
+        options,
+        record,
+        record_format=record_format,
+        live=live,
     )
-    result, trace, ctx = run_episode(
-        scenario, options, progress=progress, recorder_factory=writer.recorder_factory
-    )
-    result.scenario_file = str(getattr(scenario, "_source_path", "") or "")
-    result.out_dir = str(out)
-    writer.finish(result, trace, ctx)
+    try:
+        result, trace, ctx = run_episode(
+            scenario, options, progress=progress, recorder_factory=writer.recorder_factory
+        )
+        result.scenario_file = str(getattr(scenario, "_source_path", "") or "")
+        result.out_dir = str(out)
+        writer.finish(result, trace, ctx)
+    finally:
+        writer.close()
     return result
 
 

@@ -1,5 +1,6 @@
 """The files a run leaves behind: result.json, run.mcap (unless --no-record), topdown.png, and
-with --record-format ros2 a ROS 2 bag of run.mcap in ros2/.
+with --record-format ros2 a ROS 2 bag of run.mcap in ros2/. With a live view (--live) the
+recorder's channels are also served over the Foxglove WebSocket protocol while the run goes on.
 
 The recording adapter moves what the runner sees each control step (ground-truth and odometry
 poses, camera frames, velocity commands, collisions, bus frames) and what the agent exposes
@@ -19,6 +20,7 @@ import numpy as np
 from gcvln.types import Pose2D, PoseStamped, RgbdFrame, Twist
 from testbench.runner.context import EpisodeContext
 from testbench.runner.episode import EpisodeTrace, RunOptions
+from testbench.runner.live import LiveOptions
 from testbench.runner.result import Result
 from testbench.scenario import Scenario
 from testbench.sim.simulation import Simulation
@@ -33,8 +35,11 @@ ROS2_BAG_DIR = "ros2"  # beside run.mcap, with --record-format ros2
 class EpisodeRecording:
     """Feeds one episode into an EpisodeRecorder (the runner calls camera/control/finish)."""
 
-    def __init__(self, recorder: Any, sim: Simulation, base: Any, start: Pose2D) -> None:
+    def __init__(
+        self, recorder: Any, sim: Simulation, base: Any, start: Pose2D, live: Any = None
+    ) -> None:
         self.recorder = recorder
+        self.live = live  # a LiveServer on the recorder's context, told the simulated time
         self.sim = sim
         self.base = base
         self._collisions = 0
@@ -53,6 +58,8 @@ class EpisodeRecording:
         rec = self.recorder
         true_pose = sim.true_pose()
         rec.record_pose(t_s, true_pose, pose.pose if pose is not None else None)
+        if self.live is not None:
+            self.live.broadcast_time(round(t_s * 1e9))
         # what the runner sends: the agent's twist, zero for a stop (the base is zeroed then)
         rec.record_command(t_s, action if isinstance(action, Twist) else Twist())
         self._samples += 1
@@ -123,6 +130,7 @@ class ArtefactWriter:
         options: RunOptions,
         record: bool,
         record_format: str = "mcap",
+        live: LiveOptions | None = None,
     ) -> None:
         from testbench.errors import BadInputError
 
@@ -139,19 +147,26 @@ class ArtefactWriter:
         self.record = record
         self.recording: EpisodeRecording | None = None
         self.agent: Any = None
+        self.live = live
+        self.live_server: Any = None
 
     def recorder_factory(self, ctx: EpisodeContext, sim: Simulation, base: Any, agent: Any) -> Any:
         self.agent = agent
-        if not self.record:
+        if not self.record and self.live is None:
             return None
         from testbench.runner.recorder import EpisodeRecorder
+
+        if self.live is not None:
+            from testbench.runner.live import check_port_free
+
+            check_port_free(self.live.host, self.live.port)  # before run.mcap is created
 
         source = self.source_text
         if source is None:
             path = getattr(self.scenario, "_source_path", None)
             source = Path(path).read_text(encoding="utf-8") if path else ""
         recorder = EpisodeRecorder(
-            self.out_dir / "run.mcap",
+            self.out_dir / "run.mcap" if self.record else None,
             scenario_name=self.scenario.name,
             scenario_source=source,
             overrides=self.overrides,
@@ -159,8 +174,23 @@ class ArtefactWriter:
             agent=self.scenario.agent.kind,
             scenario_file=str(getattr(self.scenario, "_source_path", "") or ""),
         )
-        self.recording = EpisodeRecording(recorder, sim, base, ctx.start)
+        if self.live is not None:
+            from testbench.runner.live import LiveServer
+
+            try:
+                self.live_server = LiveServer(
+                    recorder.context, self.live, name=f"testbench {self.scenario.name}"
+                )
+            except BaseException:
+                recorder.close()
+                raise
+        self.recording = EpisodeRecording(recorder, sim, base, ctx.start, self.live_server)
         return self.recording
+
+    def close(self) -> None:
+        """Stop the live view, if one is serving (the run has ended, or failed)."""
+        if self.live_server is not None:
+            self.live_server.stop()
 
     def finish(self, result: Result, trace: EpisodeTrace, ctx: EpisodeContext) -> None:
         result.write(self.out_dir / "result.json")

@@ -140,14 +140,15 @@ class _Counts:
 class EpisodeRecorder(ClosesOnExit):
     """Writes one episode to an MCAP file; use as a context manager or call close().
 
-    path: the run.mcap to create (an existing file is replaced). scenario_source: the scenario
-    file's text, exactly as loaded; overrides: the --set key=value strings; seed: the episode's
-    seed. Each record_* method takes t_s, simulated seconds since the episode start.
+    path: the run.mcap to create (an existing file is replaced), or None to write no file (the
+    channels then reach only other sinks on `context`, e.g. the live view). scenario_source: the
+    scenario file's text, exactly as loaded; overrides: the --set key=value strings; seed: the
+    episode's seed. Each record_* method takes t_s, simulated seconds since the episode start.
     """
 
     def __init__(
         self,
-        path: Path | str,
+        path: Path | str | None,
         *,
         scenario_name: str,
         scenario_source: str,
@@ -157,7 +158,7 @@ class EpisodeRecorder(ClosesOnExit):
         scenario_file: str = "",
         options: RecorderOptions | None = None,
     ) -> None:
-        self.path = Path(path)
+        self.path = Path(path) if path is not None else None
         self.options = options or RecorderOptions()
         if not 1 <= self.options.jpeg_quality <= 100:
             raise BadInputError(f"jpeg_quality must be 1..100, got {self.options.jpeg_quality}")
@@ -170,20 +171,22 @@ class EpisodeRecorder(ClosesOnExit):
             raise BadInputError(
                 f"unknown MCAP compression {self.options.compression!r} (zstd, lz4 or none)"
             )
-        self.path.parent.mkdir(parents=True, exist_ok=True)
         # A private context keeps two recorders in one process (a suite worker) apart.
         self._context = foxglove.Context()
-        self._writer = foxglove.open_mcap(
-            self.path,
-            allow_overwrite=True,
-            context=self._context,
-            writer_options=MCAPWriteOptions(
-                compression=compression,  # type: ignore[arg-type]
-                profile="",
-                chunk_size=self.options.chunk_size_bytes,
-                compression_threads=self.options.compression_threads,
-            ),
-        )
+        self._writer: Any = None
+        if self.path is not None:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self._writer = foxglove.open_mcap(
+                self.path,
+                allow_overwrite=True,
+                context=self._context,
+                writer_options=MCAPWriteOptions(
+                    compression=compression,  # type: ignore[arg-type]
+                    profile="",
+                    chunk_size=self.options.chunk_size_bytes,
+                    compression_threads=self.options.compression_threads,
+                ),
+            )
         ctx = self._context
         self._color = fch.CompressedImageChannel(TOPIC_COLOR, context=ctx)
         self._depth = fch.RawImageChannel(TOPIC_DEPTH, context=ctx)
@@ -216,6 +219,8 @@ class EpisodeRecorder(ClosesOnExit):
         self._closed = False
         self._collisions = 0
         self._stop_reason: str | None = None
+        if self._writer is None:
+            return
         self._writer.write_metadata(
             EPISODE_METADATA,
             {
@@ -234,6 +239,11 @@ class EpisodeRecorder(ClosesOnExit):
             media_type="application/yaml",
             data=scenario_source.encode("utf-8"),
         )
+
+    @property
+    def context(self) -> foxglove.Context:
+        """The foxglove context every channel logs to (add a live server as another sink)."""
+        return self._context
 
     # -- sensors -----------------------------------------------------------------------------
 
@@ -636,6 +646,8 @@ class EpisodeRecorder(ClosesOnExit):
         if self._closed:
             return
         self._closed = True
+        if self._writer is None:
+            return
         if result is not None:
             text = json.dumps(dict(result), indent=2, sort_keys=True, default=_json_default)
             self._writer.attach(

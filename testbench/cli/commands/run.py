@@ -31,6 +31,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="mcap: run.mcap (default); ros2: run.mcap and a ROS 2 bag of it in DIR/ros2/",
     )
     parser.add_argument(
+        "--live",
+        action="store_true",
+        help="serve the episode over the Foxglove WebSocket protocol while it runs",
+    )
+    parser.add_argument(
+        "--live-port", type=int, default=8765, metavar="PORT", help="live view port (8765)"
+    )
+    parser.add_argument(
+        "--live-host",
+        default="127.0.0.1",
+        metavar="HOST",
+        help="address the live view listens on (default 127.0.0.1, this machine only)",
+    )
+    parser.add_argument(
         "--base",
         choices=("sim", "can", "serial"),
         default=None,
@@ -51,6 +65,8 @@ def run(args: argparse.Namespace) -> int:
         raise BadInputError(
             "--record-format ros2 needs run.mcap, which runs on the robot do not write"
         )
+    if args.hardware and args.live:
+        raise BadInputError("--live serves simulated runs; it does not run on the robot yet")
     if args.hardware:
         from testbench.runner.on_robot import run_on_robot
 
@@ -65,6 +81,12 @@ def run(args: argparse.Namespace) -> int:
     from testbench.runner.episode import RunOptions
     from testbench.runner.expectations import exit_status
 
+    live = None
+    if args.live:
+        from testbench.runner.live import LiveOptions, check_port_free
+
+        check_port_free(args.live_host, args.live_port)  # a taken port fails before the run
+        live = LiveOptions(args.live_host, args.live_port, announce=_say_live)
     options = RunOptions(
         seed=args.seed, gui=args.gui, realtime=args.realtime, base=args.base or "sim"
     )
@@ -76,6 +98,7 @@ def run(args: argparse.Namespace) -> int:
             Path(args.out) if args.out else None,
             record=not args.no_record,
             record_format=args.record_format,
+            live=live,
             progress=line.update,
             source_text=path.read_text(encoding="utf-8"),
             overrides=args.overrides,
@@ -95,3 +118,7 @@ def _say_bag(bag_dir: Path) -> None:
         print(f"ROS 2 bag: {bag_dir} (ros2 bag play {bag_dir})")
     else:
         print(f"ROS 2 bag: not written (see the log above); run.mcap is in {bag_dir.parent}")
+
+
+def _say_live(url: str) -> None:
+    print(f"live view: {url} (Foxglove: Open connection > Foxglove WebSocket)", file=sys.stderr)
