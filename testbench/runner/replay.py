@@ -324,8 +324,13 @@ def truth_from_recording(recording: Recording) -> EpisodeTruth:
     from testbench.scenario import parse_scenario
 
     name = recording.scenario_file or f"{recording.scenario_name or 'scenario'}.yaml"
+    # a world.map is relative to the scenario file the run read
+    base_dir = Path(recording.scenario_file).parent if recording.scenario_file else None
     scenario = parse_scenario(
-        recording.scenario_source, f"{recording.path}:{name}", list(recording.overrides)
+        recording.scenario_source,
+        f"{recording.path}:{name}",
+        list(recording.overrides),
+        base_dir=base_dir,
     )
     return episode_truth(scenario, recording.seed)
 

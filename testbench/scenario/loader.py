@@ -54,15 +54,21 @@ def load_scenario(path: str | Path, overrides: Sequence[str] = ()) -> Scenario:
     except (OSError, UnicodeDecodeError) as exc:
         issue = Issue((), None, f"cannot read: {read_reason(exc)}")
         raise ScenarioLoadError(str(p), [issue], []) from exc
-    scenario = parse_scenario(text, str(p), overrides)
+    scenario = parse_scenario(text, str(p), overrides, base_dir=p.parent)
     scenario._source_path = p
     return scenario
 
 
 def parse_scenario(
-    text: str, source_name: str = "<string>", overrides: Sequence[str] = ()
+    text: str,
+    source_name: str = "<string>",
+    overrides: Sequence[str] = (),
+    *,
+    base_dir: Path | None = None,
 ) -> Scenario:
-    """As load_scenario, from text; `source_name` is what error messages call the file."""
+    """As load_scenario, from text; `source_name` is what error messages call the file and
+    base_dir the folder relative paths in it (world.map) start from (default: the working
+    folder)."""
     parsed: list[Override] = []
     for text_ in overrides:
         try:
@@ -96,6 +102,8 @@ def parse_scenario(
     except ValidationError as exc:
         issues = [_issue(err, source, data) for err in exc.errors()]
         raise ScenarioLoadError(source_name, dedupe(issues), parsed) from None
+    if scenario.world is not None and base_dir is not None:
+        scenario.world._base_dir = Path(base_dir)
     issues = check_scenario(scenario, source)
     if issues:
         raise ScenarioLoadError(source_name, issues, parsed)
@@ -157,6 +165,12 @@ def check_scenario(scenario: Scenario, source: Source) -> list[Issue]:
             )
     if robot is None or issues:
         return issues
+    if world.map is not None and _on_an_occupied_map_cell(world, start):
+        add(
+            ("robot", "start", "at"),
+            f"the start {_fmt(start)} falls in an occupied cell of the map {world.map}",
+        )
+        return issues
     radius = robot.geometry.footprint_radius_m
     clearance, what = layout.clearance_m(start, below_z_m=robot.geometry.full_height_m)
     if clearance < radius:
@@ -182,6 +196,13 @@ def check_scenario(scenario: Scenario, source: Source) -> list[Issue]:
             "a door too narrow?)",
         )
     return issues
+
+
+def _on_an_occupied_map_cell(world: Any, xy: Sequence[float]) -> bool:
+    from testbench.world.ros_map import load_ros_map
+
+    path = world.map_path()
+    return path is not None and load_ros_map(path).is_occupied((float(xy[0]), float(xy[1])))
 
 
 # ---------------------------------------------------------------------------------------------

@@ -145,14 +145,28 @@ class WorldObject(StrictModel):
 
 
 class World(StrictModel):
-    """The simulated world: rooms (their walls generated), doors, extra walls, objects."""
+    """The simulated world: rooms (their walls generated), doors, extra walls, objects; or a
+    ROS map whose occupied cells are the walls (rooms are then named regions only)."""
 
+    map: Str | None = Field(
+        None,
+        description="a ROS map_server YAML, relative to the scenario file, whose occupied "
+        "cells become walls; rooms beside it name regions and generate no walls",
+    )
     rooms: list[Room] = Field(default_factory=list, description="axis-aligned rooms")
     doors: list[Door] = Field(default_factory=list, description="openings in walls")
     walls: list[Wall] = Field(default_factory=list, description="extra wall segments")
     objects: list[WorldObject] = Field(default_factory=list, description="placed objects")
     wall_height: Positive = Field(2.5, description="height of generated walls, m")
     floor_color: Color = Field((0.8, 0.8, 0.8), description="RGB in 0..1")
+
+    _base_dir: Path | None = PrivateAttr(None)  # the scenario file's folder, for `map`
+
+    def map_path(self) -> Path | None:
+        """`map` resolved against the scenario file's folder (the working folder if unknown)."""
+        if self.map is None:
+            return None
+        return (self._base_dir or Path.cwd()) / self.map
 
 
 class Start(StrictModel):

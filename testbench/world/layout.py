@@ -227,8 +227,9 @@ class _Line:
 def build_layout(world: World, catalogue: AssetCatalogue | None = None) -> Layout:
     """The geometry of a scenario's `world` (testbench.scenario.models.World).
 
-    Raises LayoutError (with `where`, the key path) for a door on no wall, overlapping doors and
-    duplicate object names.
+    Raises LayoutError (with `where`, the key path) for a door on no wall, overlapping doors,
+    duplicate object names and an unusable world.map. With a map, its occupied cells are the
+    walls (testbench.world.ros_map) and rooms generate none.
     """
     catalogue = catalogue or default_catalogue()
     wall_height = float(world.wall_height)
@@ -236,8 +237,9 @@ def build_layout(world: World, catalogue: AssetCatalogue | None = None) -> Layou
         RoomRect(r.name or f"room_{i + 1}", _xy(r.min), _xy(r.max))
         for i, r in enumerate(world.rooms)
     )
+    from_map = _map_walls(world, wall_height)
     raw: list[tuple[XY, XY, float, float]] = []
-    for room in rooms:
+    for room in rooms if world.map is None else ():  # a map's rooms are regions: no walls
         (x0, y0), (x1, y1) = room.min_xy, room.max_xy
         corners = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
         for k in range(4):
@@ -311,7 +313,7 @@ def build_layout(world: World, catalogue: AssetCatalogue | None = None) -> Layou
             )
         )
 
-    walls = [_segment(line, t0, t1, base_z=0.0) for line, t0, t1 in pieces]
+    walls = [_segment(line, t0, t1, base_z=0.0) for line, t0, t1 in pieces] + from_map
     walls.sort(key=lambda w: (w.start_xy, w.end_xy))
     headers.sort(key=lambda w: (w.start_xy, w.end_xy))
     objects = _place_objects(world, catalogue, n_doors=len(doorways))
@@ -326,6 +328,19 @@ def build_layout(world: World, catalogue: AssetCatalogue | None = None) -> Layou
         wall_height_m=wall_height,
         floor_color_rgb=_rgb(world.floor_color),
     )
+
+
+def _map_walls(world: World, wall_height_m: float) -> list[WallSegment]:
+    """The walls of world.map (merged boxes of its occupied cells); [] without a map."""
+    path = world.map_path()
+    if path is None:
+        return []
+    from testbench.world.ros_map import RosMapError, load_ros_map, map_walls
+
+    try:
+        return map_walls(load_ros_map(path), wall_height_m)
+    except RosMapError as exc:
+        raise LayoutError(str(exc), ("world", "map")) from exc
 
 
 def _place_objects(

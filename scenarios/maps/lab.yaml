@@ -1,0 +1,8 @@
+# A SLAM-like map of a corridor and two rooms (scripts/make_lab_map.py wrote it).
+image: lab.pgm
+mode: trinary
+resolution: 0.1
+origin: [-0.5, -0.5, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.25
