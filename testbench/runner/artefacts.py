@@ -1,8 +1,11 @@
-"""The files a run leaves behind: result.json, run.mcap (unless --no-record), topdown.png.
+"""The files a run leaves behind: result.json, run.mcap (unless --no-record), topdown.png, and
+with --record-format ros2 a ROS 2 bag of run.mcap in ros2/. With a live view (--live) the
+recorder's channels are also served over the Foxglove WebSocket protocol while the run goes on.
 
 The recording adapter moves what the runner sees each control step (ground-truth and odometry
-poses, camera frames, collisions, bus frames) and what the agent exposes (decision events,
-its map, object instances and plan, when it offers those views) into the episode recorder.
+poses, camera frames, velocity commands, collisions, bus frames) and what the agent exposes
+(decision events, its map, object instances and plan, when it offers those views) into the
+episode recorder.
 """
 
 from __future__ import annotations
@@ -14,9 +17,10 @@ from typing import Any
 
 import numpy as np
 
-from gcvln.types import Pose2D, PoseStamped, RgbdFrame
+from gcvln.types import Pose2D, PoseStamped, RgbdFrame, Twist
 from testbench.runner.context import EpisodeContext
 from testbench.runner.episode import EpisodeTrace, RunOptions
+from testbench.runner.live import LiveOptions
 from testbench.runner.result import Result
 from testbench.scenario import Scenario
 from testbench.sim.simulation import Simulation
@@ -24,13 +28,18 @@ from testbench.sim.simulation import Simulation
 log = logging.getLogger(__name__)
 
 AGENT_VIEW_PERIOD_S = 1.0  # plan and objects snapshots; the map is thinned by the recorder
+RECORD_FORMATS = ("mcap", "ros2")
+ROS2_BAG_DIR = "ros2"  # beside run.mcap, with --record-format ros2
 
 
 class EpisodeRecording:
     """Feeds one episode into an EpisodeRecorder (the runner calls camera/control/finish)."""
 
-    def __init__(self, recorder: Any, sim: Simulation, base: Any, start: Pose2D) -> None:
+    def __init__(
+        self, recorder: Any, sim: Simulation, base: Any, start: Pose2D, live: Any = None
+    ) -> None:
         self.recorder = recorder
+        self.live = live  # a LiveServer on the recorder's context, told the simulated time
         self.sim = sim
         self.base = base
         self._collisions = 0
@@ -49,6 +58,10 @@ class EpisodeRecording:
         rec = self.recorder
         true_pose = sim.true_pose()
         rec.record_pose(t_s, true_pose, pose.pose if pose is not None else None)
+        if self.live is not None:
+            self.live.broadcast_time(round(t_s * 1e9))
+        # what the runner sends: the agent's twist, zero for a stop (the base is zeroed then)
+        rec.record_command(t_s, action if isinstance(action, Twist) else Twist())
         self._samples += 1
         self._last = true_pose
         while self._collisions < sim.collisions:
@@ -116,7 +129,16 @@ class ArtefactWriter:
         overrides: Sequence[str],
         options: RunOptions,
         record: bool,
+        record_format: str = "mcap",
+        live: LiveOptions | None = None,
     ) -> None:
+        from testbench.errors import BadInputError
+
+        if record_format not in RECORD_FORMATS:
+            raise BadInputError(
+                f"unknown record format {record_format!r} ({', '.join(RECORD_FORMATS)})"
+            )
+        self.record_format = record_format
         self.out_dir = out_dir
         self.scenario = scenario
         self.source_text = source_text
@@ -125,19 +147,26 @@ class ArtefactWriter:
         self.record = record
         self.recording: EpisodeRecording | None = None
         self.agent: Any = None
+        self.live = live
+        self.live_server: Any = None
 
     def recorder_factory(self, ctx: EpisodeContext, sim: Simulation, base: Any, agent: Any) -> Any:
         self.agent = agent
-        if not self.record:
+        if not self.record and self.live is None:
             return None
         from testbench.runner.recorder import EpisodeRecorder
+
+        if self.live is not None:
+            from testbench.runner.live import check_port_free
+
+            check_port_free(self.live.host, self.live.port)  # before run.mcap is created
 
         source = self.source_text
         if source is None:
             path = getattr(self.scenario, "_source_path", None)
             source = Path(path).read_text(encoding="utf-8") if path else ""
         recorder = EpisodeRecorder(
-            self.out_dir / "run.mcap",
+            self.out_dir / "run.mcap" if self.record else None,
             scenario_name=self.scenario.name,
             scenario_source=source,
             overrides=self.overrides,
@@ -145,8 +174,23 @@ class ArtefactWriter:
             agent=self.scenario.agent.kind,
             scenario_file=str(getattr(self.scenario, "_source_path", "") or ""),
         )
-        self.recording = EpisodeRecording(recorder, sim, base, ctx.start)
+        if self.live is not None:
+            from testbench.runner.live import LiveServer
+
+            try:
+                self.live_server = LiveServer(
+                    recorder.context, self.live, name=f"testbench {self.scenario.name}"
+                )
+            except BaseException:
+                recorder.close()
+                raise
+        self.recording = EpisodeRecording(recorder, sim, base, ctx.start, self.live_server)
         return self.recording
+
+    def close(self) -> None:
+        """Stop the live view, if one is serving (the run has ended, or failed)."""
+        if self.live_server is not None:
+            self.live_server.stop()
 
     def finish(self, result: Result, trace: EpisodeTrace, ctx: EpisodeContext) -> None:
         result.write(self.out_dir / "result.json")
@@ -154,6 +198,16 @@ class ArtefactWriter:
             self._draw(result, trace, ctx)
         except Exception:  # a picture must never cost the user the run's result
             log.exception("could not draw topdown.png")
+        if self.record and self.record_format == "ros2":
+            self._write_bag()
+
+    def _write_bag(self) -> None:
+        from testbench.runner.ros2_export import export_ros2
+
+        try:
+            export_ros2(self.out_dir / "run.mcap", self.out_dir / ROS2_BAG_DIR)
+        except Exception as exc:  # the bag is a copy: run.mcap and result.json stand
+            log.error("could not write the ROS 2 bag: %s: %s", type(exc).__name__, exc)
 
     def _draw(self, result: Result, trace: EpisodeTrace, ctx: EpisodeContext) -> None:
         from testbench.report.topdown import Outcome, TopdownData, draw_topdown

@@ -398,6 +398,9 @@ class _Builder:
             if not isinstance(key_node, ScalarNode):
                 raise _error("a key must be a plain word, not a list or a mapping", key_node)
             key = self._scalar(key_node)
+            if key is not None and not isinstance(key, str | int | float):
+                # a tag can make a scalar key a set or another unhashable value (`? !!set a`)
+                raise _error("a key must be a plain word, not a tagged value", key_node)
             child = (*path, key)
             line = key_node.start_mark.line + 1
             if index >= merged and key in own_keys:

@@ -11,6 +11,7 @@ import contextlib
 import io
 import re
 import resource
+import shutil
 import subprocess
 import sys
 import time
@@ -76,6 +77,9 @@ def test_every_mutant_validates_or_fails_with_file_line(tmp_path: Path) -> None:
     failures: list[str] = []
     codes: Counter[int] = Counter()
     slowest = (0.0, "")
+    # files the library refers to by relative path (world.map) stand beside the mutants too
+    for folder in (p for p in SCENARIOS_DIR.iterdir() if p.is_dir()):
+        shutil.copytree(folder, tmp_path / folder.name)
     for mutant in corpus():
         path = tmp_path / f"{mutant.name}.yaml"
         path.write_bytes(mutant.content)

@@ -60,6 +60,7 @@ REFUSED: dict[str, tuple[str, int, str]] = {
     "many_aliases": ("a: &a 1\nb: [" + ", ".join(["*a"] * 1001) + "]\n", 2, r"more than 1000"),
     "set_as_key": ("? !!set {a: null}\n: 1\n", 1, r"tag !!set on a mapping is not supported"),
     "list_as_key": ("[a, b]: 1\n", 1, r"a key must be a plain word"),
+    "tagged_set_key": ("format: x\n!!set name: x\n", 2, r"not a tagged value"),
     "omap": ("x: 1\nfaults: !!omap [{a: 1}]\n", 2, r"tag !!omap on a list"),
     "python_tag": ("a: !!python/object:os.system x\n", 1, r"could not determine a constructor"),
     "bad_timestamp_tag": ("a: !!timestamp soon\n", 1, r"cannot read the value 'soon'"),
