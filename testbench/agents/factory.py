@@ -55,7 +55,7 @@ def _perceiving_agent(
     matcher = make_label_matcher(config)
     from testbench.agents.sim_detector import FaultedSegmentationDetector
 
-    detector = FaultedSegmentationDetector(sim, matcher.matches)
+    detector = FaultedSegmentationDetector(sim, matcher.matches, matcher)
     # The catalogue is the simulated detector's closed vocabulary (every class it could ever
     # report), not the objects of this world.
     return perceiving_agent(

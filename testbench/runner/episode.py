@@ -112,11 +112,14 @@ def run_episode(
     finally:
         sim_time_s = sim.now_s()
         collisions = sim.collisions
+        stats = sim.detector_stats
         sim.close()
     wall_time_s = time.perf_counter() - wall_start
     result = episode_result(
         scenario, seed, ctx, trace, collisions, sim_time_s, wall_time_s, options
     )
+    if stats is not None:
+        result.detector_stats = stats.to_json()
     if recorder is not None:
         recorder.finish(result, trace)
     return result, trace, ctx

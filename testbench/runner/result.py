@@ -48,6 +48,8 @@ class Result:
     expect_failures: list[str] = field(default_factory=list)
     scenario_file: str = ""
     out_dir: str = ""
+    # The simulated detector's TP/FN/FP per class against the ground truth (None without one).
+    detector_stats: dict[str, Any] | None = None
 
     def to_json_dict(self) -> dict[str, Any]:
         return {k: _finite(v) for k, v in asdict(self).items()}

@@ -130,6 +130,9 @@ class WorldObject(StrictModel):
         None, description="[length along its yaw, depth, height], m; default per class"
     )
     color: Color | None = Field(None, description="RGB in 0..1; default per class")
+    label: Annotated[str, Strict(), Field(pattern=r"\S")] | None = Field(
+        None, description="the object's own name (\"grey couch\"); default the class's label"
+    )
 
     @field_validator("class_")
     @classmethod
@@ -192,6 +195,12 @@ class CameraSettings(StrictModel):
     depth_noise: Bool = Field(
         True, description="the preset's nominal stereo depth noise; false = exact depth"
     )
+    latency_s: NonNegative = Field(
+        0.0, description="capture to arrival at the host, s; the pose is looked up at capture"
+    )
+    clock_offset_s: Num = Field(
+        0.0, description="camera clock minus pose clock, s; frames are stamped on the camera's"
+    )
 
 
 class PoseSettings(StrictModel):
@@ -200,11 +209,46 @@ class PoseSettings(StrictModel):
     drift_per_m: NonNegative = Field(0.01, description="nominal drift, metres per metre driven")
 
 
+class DetectorSettings(StrictModel):
+    """The simulated detector's model: a preset and any of its parameters overridden.
+
+    Parameter names and meanings: testbench.sim.detector_model.DetectorParams and
+    docs/perception-model.md; None keeps the preset's value.
+    """
+
+    preset: Literal["ideal", "typical", "harsh"] = Field(
+        "ideal", description="ideal (exact masks, true labels) | typical | harsh"
+    )
+    recall: Unit | None = None
+    medium_factor: Unit | None = None
+    small_factor: Unit | None = None
+    common_factor: Unit | None = None
+    rare_factor: Unit | None = None
+    full_range_m: Positive | None = None
+    zero_range_m: Positive | None = None
+    edge_on_loss: Unit | None = None
+    blur_half_px: Positive | None = None
+    exposure_s: NonNegative | None = None
+    correlation: Unit | None = None
+    sector_deg: Annotated[float, Strict(), Field(gt=0.0, le=360.0)] | None = None
+    related_gain: Unit | None = None
+    phantoms_per_m: NonNegative | None = None
+    phantom_rate: Unit | None = None
+    phantom_radius_m: Positive | None = None
+    mask_edge_px: Annotated[int, Strict(), Field(ge=0, le=10)] | None = None
+    latency_s: NonNegative | None = None
+
+    def overrides(self) -> dict[str, Any]:
+        """The parameters given beside the preset."""
+        return {k: v for k, v in self.model_dump().items() if k != "preset" and v is not None}
+
+
 class Sensors(StrictModel):
     """The sensors' nominal models; faults add degradations on top."""
 
     camera: CameraSettings = Field(default_factory=lambda: CameraSettings.model_validate({}))
     pose: PoseSettings = Field(default_factory=lambda: PoseSettings.model_validate({}))
+    detector: DetectorSettings = Field(default_factory=lambda: DetectorSettings.model_validate({}))
 
 
 class Agent(StrictModel):

@@ -41,10 +41,16 @@ class CameraSettings:
     height: int = 200
     rate_hz: float = 5.0
     depth_noise: bool = True
+    latency_s: float = 0.0  # capture to arrival at the host (s)
+    clock_offset_s: float = 0.0  # camera clock minus pose clock (s)
 
     def __post_init__(self) -> None:
         if self.width <= 0 or self.height <= 0 or self.rate_hz <= 0:
             raise ValueError(f"camera width, height and rate_hz must be positive: {self}")
+        if not (self.latency_s >= 0.0 and math.isfinite(self.latency_s)):
+            raise ValueError(f"camera latency_s must be a finite number >= 0: {self}")
+        if not math.isfinite(self.clock_offset_s):
+            raise ValueError(f"camera clock_offset_s must be finite: {self}")
 
 
 def projection_from_intrinsics(k: CameraIntrinsics, near_m: float, far_m: float) -> list[float]:
@@ -180,6 +186,10 @@ class SimCamera:
     def _odom_matrix(self) -> npt.NDArray[np.float64]:
         odom = self._odom_base_pose()
         return planar_matrix(odom.x, odom.y, odom.yaw) @ self._base_to_optical
+
+    def camera_pose_from_odom(self, odom: Pose2D) -> Pose3D:
+        """The optical frame's pose in the odom frame for a base pose estimate (odom frame)."""
+        return pose3d_from_matrix(planar_matrix(odom.x, odom.y, odom.yaw) @ self._base_to_optical)
 
     def _sigma_at_2m(self, now_s: float) -> float:
         nominal = self.model.depth_noise_sigma_at_2m_m if self.settings.depth_noise else 0.0

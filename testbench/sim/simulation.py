@@ -13,8 +13,9 @@ import logging
 import math
 import os
 import sys
+from collections import OrderedDict, deque
 from collections.abc import Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import pybullet as p
@@ -24,7 +25,9 @@ from testbench.errors import BadInputError
 from testbench.lifetime import ClosesOnExit
 from testbench.robot_model import RobotModel
 from testbench.sim.camera import CameraSettings, SimCamera
+from testbench.sim.detector_model import IDEAL, Capture, DetectorParams, detector_params
 from testbench.sim.faults import FaultSchedule
+from testbench.sim.pose_history import PoseHistory
 from testbench.sim.pose_sensor import PoseSettings, SimPoseSensor
 from testbench.sim.robot import BaseMeasurement, SimBase
 from testbench.sim.world import BuiltWorld, InstanceInfo, build_world
@@ -33,14 +36,21 @@ from testbench.world.layout import Layout
 log = logging.getLogger(__name__)
 
 PHYSICS_RATE_HZ = 240
+CAPTURES_KEPT = 64  # capture records kept for the detector model (frames in flight)
 
 
 @dataclass(frozen=True)
 class SensorSettings:
-    """The scenario's `sensors` block (camera and pose), in the sim's own types."""
+    """The scenario's `sensors` block (camera, pose, detector), in the sim's own types."""
 
     camera: CameraSettings = field(default_factory=CameraSettings)
     pose: PoseSettings = field(default_factory=PoseSettings)
+    detector: DetectorParams = IDEAL
+
+    @property
+    def frame_delay_s(self) -> float:
+        """Capture to delivery of a frame with its detections (camera plus detector latency)."""
+        return self.camera.latency_s + self.detector.latency_s
 
     @classmethod
     def from_any(cls, sensors: Any) -> SensorSettings:
@@ -52,9 +62,15 @@ class SensorSettings:
         cam, pose = sensors.camera, sensors.pose
         return cls(
             CameraSettings(
-                int(cam.width), int(cam.height), float(cam.rate_hz), bool(cam.depth_noise)
+                int(cam.width),
+                int(cam.height),
+                float(cam.rate_hz),
+                bool(cam.depth_noise),
+                float(getattr(cam, "latency_s", 0.0)),
+                float(getattr(cam, "clock_offset_s", 0.0)),
             ),
             PoseSettings(float(pose.drift_per_m)),
+            detector_params(getattr(sensors, "detector", None)),
         )
 
 
@@ -131,6 +147,7 @@ class Simulation(ClosesOnExit):
 
     def _setup(self, layout: Layout, robot: RobotModel, start: Pose2D) -> None:
         cid = self._cid
+        self.layout = layout
         p.resetSimulation(physicsClientId=cid)
         if self._gui:
             p.configureDebugVisualizer(p.COV_ENABLE_RENDERING, 0, physicsClientId=cid)
@@ -159,8 +176,18 @@ class Simulation(ClosesOnExit):
         self._step = 0
         self._frame: RgbdFrame | None = None
         self._frame_fresh = False
+        # Frames reach the host frame_delay_s after capture, stamped on the camera's clock and
+        # carrying the pose sensor's estimate at that stamp (none while it is silent).
+        cam = self.sensors.camera
+        self._timed = self.sensors.frame_delay_s > 0.0 or cam.clock_offset_s != 0.0
+        self._pose_history = PoseHistory(keep_s=self.sensors.frame_delay_s + 2.0)
+        self._in_flight: deque[tuple[float, float, RgbdFrame]] = deque()
+        self.captures: OrderedDict[float, Capture] = OrderedDict()
+        self.frames_without_pose = 0
+        self.detector_stats: Any = None  # set by the simulated detector (DetectorStats)
         self.base.after_step(0.0)
         self.pose_sensor.update(self.base.pose, self.base.twist, 0.0)
+        self._record_pose(0.0)
         if self._gui:
             p.configureDebugVisualizer(p.COV_ENABLE_RENDERING, 1, physicsClientId=cid)
         self._closed = False
@@ -194,9 +221,54 @@ class Simulation(ClosesOnExit):
         now = self.now_s()
         self.base.after_step(now)
         self.pose_sensor.update(self.base.pose, self.base.twist, now)
+        self._record_pose(now)
         if self.camera_enabled and self._step % self.camera_period_steps == 0:
-            self._frame = self.camera.render(now)
-            self._frame_fresh = self._frame is not None
+            frame = self.camera.render(now)
+            if frame is not None:
+                self._captured(frame, now)
+            elif not self._timed:
+                self._frame, self._frame_fresh = None, False
+        if self._in_flight:
+            self._deliver(now)
+
+    # -- sensor timing --------------------------------------------------------------------
+    def _record_pose(self, now_s: float) -> None:
+        if self._timed:
+            sample = self.pose_sensor.read()
+            self._pose_history.add(now_s, None if sample is None else sample.pose)
+
+    def _captured(self, frame: RgbdFrame, now_s: float) -> None:
+        """A frame rendered at now_s: recorded for the detector, then delivered or queued."""
+        stamp = now_s + self.sensors.camera.clock_offset_s
+        self.captures[round(stamp, 6)] = Capture(
+            self.camera.optical_pose_world(), float(self.base.twist.wz)
+        )
+        while len(self.captures) > CAPTURES_KEPT:
+            self.captures.popitem(last=False)
+        if self._timed:
+            self._in_flight.append((now_s + self.sensors.frame_delay_s, stamp, frame))
+            return
+        if self.pose_sensor.read() is None:  # no pose to place it with: useless to the agent
+            self.frames_without_pose += 1
+            self._frame, self._frame_fresh = None, False
+            return
+        self._frame, self._frame_fresh = frame, True
+
+    def _deliver(self, now_s: float) -> None:
+        """Hand out the frames whose delay has passed, with the pose at their stamps."""
+        while self._in_flight and self._in_flight[0][0] <= now_s + 1e-9:
+            _, stamp, frame = self._in_flight.popleft()
+            odom = self._pose_history.at(stamp)
+            if odom is None:
+                self.frames_without_pose += 1
+                continue
+            pose = self.camera.camera_pose_from_odom(odom)
+            self._frame = replace(frame, camera_pose=pose, stamp_s=stamp)
+            self._frame_fresh = True
+
+    def capture_of(self, stamp_s: float) -> Capture | None:
+        """The capture record of the frame stamped stamp_s (true pose, turn rate), if kept."""
+        return self.captures.get(round(stamp_s, 6))
 
     def run_for(self, duration_s: float) -> None:
         """Step for duration_s of simulated time (rounded to whole steps)."""

@@ -353,7 +353,7 @@ def _place_objects(
             PlacedObject(
                 class_name=cls.name,
                 name=name,
-                label=cls.label,
+                label=spec.label or cls.label,
                 centre_xy=centre,
                 yaw_rad=yaw,
                 size_m=size3,
