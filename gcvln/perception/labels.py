@@ -112,6 +112,24 @@ SYNONYMS: Mapping[str, tuple[str, ...]] = {
 # Kinds of a broader class: (narrow, broad) pairs that match with a lower score.
 HYPERNYMS: Mapping[str, str] = {"armchair": "chair", "desk": "table"}
 
+# Different classes that look or serve alike (a couch and an armchair): a low score, far below
+# the threshold, so they never match; a detector model uses it for how often one is mistaken
+# for the other.
+RELATED: frozenset[frozenset[str]] = frozenset(
+    frozenset(pair)
+    for pair in (
+        ("sofa", "armchair"),
+        ("sofa", "bed"),
+        ("cabinet", "bookshelf"),
+        ("cabinet", "refrigerator"),
+        ("counter", "table"),
+        ("counter", "desk"),
+        ("sink", "bathtub"),
+        ("tv", "picture"),
+        ("table", "chair"),
+    )
+)
+
 _STOP_WORDS = frozenset(
     [
         "a",
@@ -205,7 +223,7 @@ def _build_index(synonyms: Mapping[str, Iterable[str]]) -> dict[str, str]:
 class LexicalMatcher:
     """LabelMatcher from a synonym table: 1.0 same class, `hypernym_score` for a kind of it
     (armchair vs chair; below the threshold by default), `head_score` when only the head nouns
-    agree, else 0."""
+    agree, `related_score` for related classes (sofa vs armchair), else 0."""
 
     def __init__(
         self,
@@ -214,12 +232,14 @@ class LexicalMatcher:
         threshold: float = 0.7,
         hypernym_score: float = 0.6,
         head_score: float = 0.8,
+        related_score: float = 0.4,
     ) -> None:
         self._index = _build_index(SYNONYMS if synonyms is None else synonyms)
         self._hypernyms = dict(HYPERNYMS if hypernyms is None else hypernyms)
         self.threshold = threshold
         self.hypernym_score = hypernym_score
         self.head_score = head_score
+        self.related_score = related_score
 
     def canonical(self, name: str) -> str:
         """The class a name refers to: the whole phrase, else its head noun (last word)."""
@@ -243,6 +263,8 @@ class LexicalMatcher:
         head_a, head_b = a.split()[-1:], b.split()[-1:]
         if head_a and head_a == head_b:
             return self.head_score
+        if frozenset((a, b)) in RELATED:
+            return self.related_score
         return 0.0
 
     def matches(self, instruction_name: str, detector_label: str) -> bool:

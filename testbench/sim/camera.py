@@ -128,10 +128,20 @@ class SimCamera:
         self.frames_rendered = 0
         self.frames_dropped = 0
 
-    def optical_pose_world(self) -> npt.NDArray[np.float64]:
-        """4x4 optical-frame-to-world transform at the true base pose."""
-        base = self._world_base_pose()
+    def optical_pose_world(self, base: Pose2D | None = None) -> npt.NDArray[np.float64]:
+        """4x4 optical-frame-to-world transform at the true base pose (or at `base`, world)."""
+        base = base or self._world_base_pose()
         return planar_matrix(base.x, base.y, base.yaw) @ self._base_to_optical
+
+    def render_from(self, world_base_pose: Pose2D, now_s: float) -> RgbdFrame | None:
+        """One frame as if the base stood at world_base_pose (world frame), wherever it is:
+        for sampling views of a world (the robot's own body stays where it is)."""
+        saved = self._world_base_pose
+        self._world_base_pose = lambda: world_base_pose
+        try:
+            return self.render(now_s)
+        finally:
+            self._world_base_pose = saved
 
     def render(self, now_s: float) -> RgbdFrame | None:
         """One frame at simulated time now_s, or None when a fault drops or stops it."""

@@ -118,7 +118,7 @@ TYPICAL = DetectorParams(
     edge_on_loss=0.15,
     blur_half_px=12.0,
     exposure_s=0.01,
-    correlation=0.8,
+    correlation=0.85,
     sector_deg=45.0,
     related_gain=0.5,
     phantoms_per_m=0.15,
@@ -274,6 +274,20 @@ def place_phantoms(
     return out
 
 
+@dataclass(frozen=True)
+class ViewConditions:
+    """How an instance is seen: COCO size bin of its mask, visible fraction (mask over its
+    projected box x fill), distance (m, median mask depth), |cos| of the view to its depth
+    axis (1 face-on), motion blur (px) and the viewing sector index."""
+
+    size_bin: str
+    visible_fraction: float
+    distance_m: float
+    face_cos: float
+    blur_px: float
+    sector: int
+
+
 Similarity = Callable[[str, str], float]
 
 
@@ -314,14 +328,6 @@ class DetectorModel:
         if s >= self.threshold:
             return 1.0
         return self.params.related_gain * s / self.threshold if s > 0.0 else 0.0
-
-    def size_factor(self, mask_pixels: int, image_pixels: int) -> float:
-        fraction = mask_pixels / max(image_pixels, 1)
-        if fraction < SMALL_AREA_FRACTION:
-            return self.params.small_factor
-        if fraction < MEDIUM_AREA_FRACTION:
-            return self.params.medium_factor
-        return 1.0
 
     def range_factor(self, distance_m: float) -> float:
         p = self.params
@@ -364,28 +370,60 @@ class DetectorModel:
         return float(special.ndtr(z)) < p
 
     # -- per instance ---------------------------------------------------------------------
-    def detectability(
+    def view_conditions(
         self, iid: int, mask_pixels: int, mask_depth_m: float, frame: RgbdFrame, capture: Capture
-    ) -> tuple[float, int]:
-        """(p before the prompt gain, viewing sector) of one visible instance."""
+    ) -> ViewConditions:
+        """How one visible instance is seen in a frame."""
         geo = self.objects[iid]
         k = frame.intrinsics
         eye = capture.world_from_optical[:3, 3]
-        p = self.params.recall * self.params.class_factor(geo.class_name)
-        p *= self.size_factor(mask_pixels, k.width * k.height)
-        p *= self.range_factor(mask_depth_m)
         hull = _projected_hull_px(geo.corners_world(), capture.world_from_optical, k)
         visible = 1.0 if hull <= 0 else min(1.0, mask_pixels / (geo.fill * hull))
-        p *= self.visible_factor(visible)
         dx, dy = geo.centre_xy[0] - eye[0], geo.centre_xy[1] - eye[1]
         norm = math.hypot(dx, dy)
-        if norm > 1e-6:
-            # The depth axis is normal to the length axis (yaw): face-on looks along it.
-            face_cos = (dx * -math.sin(geo.yaw_rad) + dy * math.cos(geo.yaw_rad)) / norm
-            p *= self.angle_factor(face_cos)
-        blur_px = abs(capture.turn_rate_rad_s) * self.params.exposure_s * k.fx
-        p *= self.blur_factor(blur_px)
-        return p, self.sector(geo.centre_xy, geo.yaw_rad, eye)
+        # The depth axis is normal to the length axis (yaw): face-on looks along it.
+        face_cos = (
+            (dx * -math.sin(geo.yaw_rad) + dy * math.cos(geo.yaw_rad)) / norm
+            if norm > 1e-6
+            else 1.0
+        )
+        fraction = mask_pixels / max(k.width * k.height, 1)
+        size_bin = (
+            "small"
+            if fraction < SMALL_AREA_FRACTION
+            else "medium"
+            if fraction < MEDIUM_AREA_FRACTION
+            else "large"
+        )
+        return ViewConditions(
+            size_bin,
+            visible,
+            mask_depth_m,
+            face_cos,
+            abs(capture.turn_rate_rad_s) * self.params.exposure_s * k.fx,
+            self.sector(geo.centre_xy, geo.yaw_rad, eye),
+        )
+
+    def detect_probability(self, class_name: str, view: ViewConditions) -> float:
+        """p before the prompt gain: recall x class x size x range x visible x angle x blur."""
+        p = self.params.recall * self.params.class_factor(class_name)
+        p *= {"large": 1.0, "medium": self.params.medium_factor}.get(
+            view.size_bin, self.params.small_factor
+        )
+        p *= self.range_factor(view.distance_m)
+        p *= self.visible_factor(view.visible_fraction)
+        p *= self.angle_factor(view.face_cos)
+        return p * self.blur_factor(view.blur_px)
+
+    def is_reference(self, view: ViewConditions) -> bool:
+        """The conditions in which every factor but the class's is 1 (the stated recall)."""
+        return (
+            view.size_bin == "large"
+            and view.visible_fraction >= VISIBLE_FULL
+            and view.distance_m <= self.params.full_range_m
+            and abs(view.face_cos) >= FACE_ON_COS
+            and view.blur_px <= BLUR_FREE_PX
+        )
 
     def detect(self, frame: RgbdFrame, prompts: Sequence[str], capture: Capture) -> list[Detection]:
         """The detections of `prompts` in `frame` (each labelled with its prompt; with no
@@ -407,7 +445,8 @@ class DetectorModel:
             depth = frame.depth_m[mask]
             depth = depth[depth > 0]
             distance = float(np.median(depth)) if depth.size else math.inf
-            base_p, sector = self.detectability(int(iid), int(count), distance, frame, capture)
+            view = self.view_conditions(int(iid), int(count), distance, frame, capture)
+            base_p, sector = self.detect_probability(geo.class_name, view), view.sector
             for prompt in prompts or (geo.label,):
                 gain = self.prompt_gain(prompt, geo.label)
                 if gain <= 0.0:
