@@ -149,6 +149,9 @@ HARSH = DetectorParams(
     latency_s=0.5,
 )
 PRESETS: Mapping[str, DetectorParams] = {"ideal": IDEAL, "typical": TYPICAL, "harsh": HARSH}
+# The precision (all classes pooled) each preset is calibrated to on views of library worlds
+# prompted with their objects' labels (tests/perception/test_detector_model.py measures it).
+STATED_PRECISION: Mapping[str, float] = {"ideal": 1.0, "typical": 0.75}
 
 
 def detector_params(settings: Any = None) -> DetectorParams:

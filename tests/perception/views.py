@@ -158,3 +158,10 @@ def precision_recall(worlds: Sequence[World], seeds: int = 5) -> dict[str, tuple
             prec.hit += c.tp
             prec.n += c.tp + c.fp
     return out
+
+
+def world_points(frame: RgbdFrame, capture: Capture) -> np.ndarray:
+    """Every pixel's point in the world frame (HxWx3)."""
+    from testbench.sim.detector_model import _world_points
+
+    return _world_points(frame, capture.world_from_optical)
