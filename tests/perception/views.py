@@ -60,8 +60,9 @@ def sample_views(name: str, params: DetectorParams, n_views: int, seed: int = 0)
     world = World(sim, model, tuple(sorted({o.label for o in objects})))
     for i in range(n_views):
         r, c = cells[rng.integers(len(cells))]
-        x, y = float(xs[r, c]) if xs.ndim == 2 else float(xs[c]), (
-            float(ys[r, c]) if ys.ndim == 2 else float(ys[r])
+        x, y = (
+            float(xs[r, c]) if xs.ndim == 2 else float(xs[c]),
+            (float(ys[r, c]) if ys.ndim == 2 else float(ys[r])),
         )
         target = objects[rng.integers(len(objects))]
         yaw = math.atan2(target.centre_xy[1] - y, target.centre_xy[0] - x)
