@@ -398,7 +398,7 @@ class _Builder:
             if not isinstance(key_node, ScalarNode):
                 raise _error("a key must be a plain word, not a list or a mapping", key_node)
             key = self._scalar(key_node)
-            if key is not None and not isinstance(key, str | int | float):
+            if not _plain_key(key):
                 # a tag can make a scalar key a set or another unhashable value (`? !!set a`)
                 raise _error("a key must be a plain word, not a tagged value", key_node)
             child = (*path, key)
@@ -438,3 +438,8 @@ __all__ = [
     "parse_yaml",
     "read_source_text",
 ]
+
+
+def _plain_key(key: Any) -> bool:
+    """A mapping key a scenario can have: text, a number, a boolean or null."""
+    return key is None or isinstance(key, str | int | float)
