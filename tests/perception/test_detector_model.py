@@ -26,15 +26,20 @@ from tests.perception.views import (
     seeded,
 )
 
-SEEDS = 10
-# Each test renders a few hundred views of four library worlds once (cached): about a minute.
+# Latent draws persist per instance, prompt and side, so views of one instance from one side in
+# one seed are one draw, not many: recall is measured over many seeds of few views each.
+SEEDS = 40
+VIEWS_PER_WORLD = 40
+# Each test renders views of four library worlds once (cached): seconds.
 pytestmark = pytest.mark.slow
 
 
-def _recall_over_seeds(preset: str, prompt_of: dict[str, str] | None = None) -> dict:
-    worlds = library_worlds(preset)
+def _recall_over_seeds(
+    preset: str, prompt_of: dict[str, str] | None = None, seeds: int = SEEDS
+) -> dict:
+    worlds = library_worlds(preset, VIEWS_PER_WORLD)
     total: dict = {}
-    for s in range(SEEDS):
+    for s in range(seeds):
         for w in worlds:
             seeded(w.model, 31 * s + 1)
         for name, tally in reference_recall(worlds, prompt_of).items():
@@ -67,7 +72,7 @@ def test_typical_reference_recall_per_class_is_the_stated_figure() -> None:
 
 
 def test_typical_precision_on_library_views_is_the_stated_figure() -> None:
-    stats = precision_recall(library_worlds("typical"), seeds=3)
+    stats = precision_recall(library_worlds("typical", VIEWS_PER_WORLD), seeds=5)
     tp = sum(p.hit for _, p in stats.values())
     n = sum(p.n for _, p in stats.values())
     assert abs(tp / n - STATED_PRECISION["typical"]) <= 0.05, tp / n
@@ -76,7 +81,7 @@ def test_typical_precision_on_library_views_is_the_stated_figure() -> None:
 
 
 def test_couch_finds_a_sofa_often_and_an_armchair_sometimes() -> None:
-    measured = _recall_over_seeds("typical", {"sofa": "couch", "armchair": "couch"})
+    measured = _recall_over_seeds("typical", {"sofa": "couch", "armchair": "couch"}, seeds=20)
     sofa_hit, sofa_n = measured["sofa"]
     chair_hit, chair_n = measured["armchair"]
     assert sofa_n > 100 and chair_n > 100
@@ -86,7 +91,7 @@ def test_couch_finds_a_sofa_often_and_an_armchair_sometimes() -> None:
 
 def test_a_prompt_naming_nothing_in_view_finds_nothing_in_most_frames() -> None:
     frames = hits = 0
-    for world in library_worlds("typical"):
+    for world in library_worlds("typical", VIEWS_PER_WORLD):
         model = world.model
         for view in world.views:
             seg = view.frame.segmentation
@@ -97,7 +102,7 @@ def test_a_prompt_naming_nothing_in_view_finds_nothing_in_most_frames() -> None:
                     continue
                 frames += 1
                 hits += bool(model.detect(view.frame, [prompt], view.capture))
-    assert frames > 1000
+    assert frames > 400
     assert hits / frames <= 0.05, hits / frames
 
 
@@ -151,13 +156,18 @@ def test_a_miss_persists_over_ten_frames_from_the_same_side() -> None:
         ]
         if min(abs(m) for m in margins) < 4.0 or len({m > 0 for m in margins}) > 1:
             continue  # the per-frame draw may still flip it: not decided by the latent
+        # a positive margin puts the latent above the report threshold: missed in every frame
+        if (decisive_missed if margins[0] > 0 else decisive_seen) >= 5:
+            continue  # enough of this outcome already; look for the other one
         seen = [
             any(d.instance_id == sofa_id for d in model.detect(f, ["sofa"], cap))
             for f, cap in views
         ]
-        assert len(set(seen)) == 1, (seed, seen)
+        assert seen == [margins[0] <= 0] * len(seen), (seed, seen)
         decisive_missed += not seen[0]
         decisive_seen += seen[0]
+        if decisive_missed >= 5 and decisive_seen >= 5:
+            break
     assert decisive_missed >= 3 and decisive_seen >= 3
 
 
@@ -166,7 +176,7 @@ def test_phantoms_are_anchored_at_world_places() -> None:
 
     labels = list(default_catalogue().labels)
     places: dict[int, list[np.ndarray]] = {}
-    for world in library_worlds("typical"):
+    for world in library_worlds("typical", VIEWS_PER_WORLD):
         model = seeded(world.model, 5)
         anchors = np.asarray([ph.centre_xyz for ph in model.phantoms])
         for view in world.views:
