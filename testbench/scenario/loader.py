@@ -229,6 +229,7 @@ _OWN_MESSAGES = (
     "instruction_too_long",
     "room_order",
     "wall_length",
+    "fixed_length",
 )
 
 

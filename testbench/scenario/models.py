@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 from pydantic import (
     BaseModel,
+    BeforeValidator,
     ConfigDict,
     Field,
     PrivateAttr,
@@ -24,6 +25,7 @@ from pydantic_core import PydanticCustomError
 
 from gcvln.config import Ablation, AgentConfig
 from gcvln.instruction.base import MAX_INSTRUCTION_CHARS
+from testbench.scenario.issues import show
 from testbench.world.assets import default_catalogue
 
 if TYPE_CHECKING:
@@ -54,14 +56,43 @@ Str = Annotated[str, Strict()]
 Unit = Annotated[float, Strict(), Field(ge=0.0, le=1.0)]
 Positive = Annotated[float, Strict(), Field(gt=0.0)]
 NonNegative = Annotated[float, Strict(), Field(ge=0.0)]
-Vec2 = tuple[Num, Num]
-Vec3 = tuple[Num, Num, Num]
-Color = tuple[Unit, Unit, Unit]
 Height = Annotated[float, Strict(), Field(gt=0.0, le=MAX_HEIGHT_M)]
-Size3 = tuple[Positive, Positive, Height]
 Probability = Unit
 Drift = Annotated[float, Strict(), Field(ge=0.0, le=MAX_DRIFT_PER_M)]
 Force = Annotated[float, Strict(), Field(ge=-MAX_PUSH_N, le=MAX_PUSH_N)]
+
+
+def _numbers(*names: str) -> BeforeValidator:
+    """A check that a value is a list of len(names) items, with one message for every
+    fixed-length field: "expected [x, y] (2 numbers), got 1 value"."""
+    shape = f"[{', '.join(names)}] ({len(names)} numbers)"
+
+    def check(value: Any) -> Any:
+        if isinstance(value, list | tuple):
+            if len(value) != len(names):
+                n = len(value)
+                raise PydanticCustomError(
+                    "fixed_length",
+                    "expected {shape}, got {n} value{s}",
+                    {"shape": shape, "n": n, "s": "" if n == 1 else "s"},
+                )
+        else:
+            raise PydanticCustomError(
+                "fixed_length",
+                "expected {shape}, got {value}",
+                {"shape": shape, "value": show(value)},
+            )
+        return value
+
+    return BeforeValidator(check)
+
+
+# The fixed-length fields: each element keeps its own bound (a colour channel within 0..1).
+Vec2 = Annotated[tuple[Num, Num], _numbers("x", "y")]
+Vec3 = Annotated[tuple[Num, Num, Num], _numbers("x", "y", "z")]
+Color = Annotated[tuple[Unit, Unit, Unit], _numbers("r", "g", "b")]
+Size3 = Annotated[tuple[Positive, Positive, Height], _numbers("length", "depth", "height")]
+Force3 = Annotated[tuple[Force, Force, Force], _numbers("x", "y", "z")]
 DepthSigma = Annotated[float, Strict(), Field(ge=0.0, le=MAX_DEPTH_SIGMA_M)]
 FalsePositiveRate = Annotated[float, Strict(), Field(ge=0.0, le=MAX_FALSE_POSITIVES_PER_FRAME)]
 Latency = Annotated[float, Strict(), Field(ge=0.0, le=MAX_LATENCY_S)]
@@ -393,7 +424,7 @@ class Push(_Fault):
     """A force on the robot's base (world frame)."""
 
     type: Literal["push"]
-    force: tuple[Force, Force, Force] = Field(description="[x, y, z] in the world frame, N")
+    force: Force3 = Field(description="[x, y, z] in the world frame, N")
 
 
 class SensorStop(_Fault):
