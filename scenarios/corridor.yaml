@@ -20,7 +20,7 @@ world:
     - {class: chair, at: [5.5, 5.9], yaw: 180}
     - {class: cabinet, at: [3.3, 4.5], yaw: 270}
     - {class: cabinet, at: [9.0, 6.7]}
-    - {class: bookshelf, at: [13.8, 5.0], yaw: 90}
+    - {class: bookshelf, at: [13.775, 5.0], yaw: 90}
 
 robot:
   model: hexmove_trigger_a

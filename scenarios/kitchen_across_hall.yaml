@@ -31,7 +31,7 @@ world:
     - {class: chair, at: [0.55, 7.2], yaw: 270}
     - {class: chair, at: [2.05, 7.2], yaw: 90}
     - {class: trash_can, at: [5.2, 5.8]}
-    - {class: sofa, at: [8.2, 9.0], yaw: 180}
+    - {class: sofa, at: [8.2, 8.9], yaw: 180}
     - {class: tv, at: [8.2, 6.4]}
     - {class: armchair, at: [10.4, 8.0]}
     - {class: plant, at: [10.6, 4.7]}

@@ -35,6 +35,7 @@ from testbench.scenario.issues import (
 )
 from testbench.scenario.models import FAULT_TYPES, FORMAT, Scenario, did_you_mean
 from testbench.scenario.overrides import Override, OverrideError, apply_overrides, parse_override
+from testbench.scenario.placement import check_placements
 from testbench.scenario.source import (
     Issue,
     Path_,
@@ -159,6 +160,7 @@ def check_scenario(scenario: Scenario, source: Source) -> list[Issue]:
         return issues
     if not check_world_size(world, layout, add):
         return issues
+    check_placements(layout, add)
     start, goal = scenario.robot.start.at, scenario.goal.at
     if not layout.in_world(start):
         add(
