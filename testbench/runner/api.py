@@ -36,6 +36,8 @@ def run_scenario(
     record_format "ros2" also converts run.mcap into a ROS 2 bag in out_dir/ros2/; `live`
     serves the episode over the Foxglove WebSocket protocol while it runs."""
     options = options or RunOptions()
+    for warning in scenario.warnings:  # what validate warns about, said once before the run
+        log.warning("%s", warning)
     out = out_dir or default_out_dir(scenario.name)
     out.mkdir(parents=True, exist_ok=True)
     from testbench.runner.artefacts import ArtefactWriter

@@ -35,7 +35,7 @@ from testbench.scenario.issues import (
 )
 from testbench.scenario.models import FAULT_TYPES, FORMAT, Scenario, did_you_mean
 from testbench.scenario.overrides import Override, OverrideError, apply_overrides, parse_override
-from testbench.scenario.placement import check_placements
+from testbench.scenario.placement import check_placements, front_warnings
 from testbench.scenario.source import (
     Issue,
     Path_,
@@ -119,6 +119,11 @@ def parse_scenario(
     issues = check_scenario(scenario, source)
     if issues:
         raise ScenarioLoadError(source_name, issues, parsed)
+    warnings = in_line_order(scenario_warnings(scenario, source))
+    scenario._warnings = tuple(
+        _format(source_name, Issue(w.path, w.line, f"warning: {w.message}"), parsed)
+        for w in warnings
+    )
     return scenario
 
 
@@ -210,6 +215,20 @@ def check_scenario(scenario: Scenario, source: Source) -> list[Issue]:
             "a door too narrow?)",
         )
     return issues
+
+
+def scenario_warnings(scenario: Scenario, source: Source) -> list[Issue]:
+    """What is allowed but probably not meant (an object's front against a wall), for a
+    scenario check_scenario accepted."""
+    from testbench.world.layout import build_layout
+
+    warnings: list[Issue] = []
+    if scenario.world is not None:
+        front_warnings(
+            build_layout(scenario.world),
+            lambda path, message: warnings.append(Issue(path, source.line_of(path), message)),
+        )
+    return warnings
 
 
 def _on_an_occupied_map_cell(world: Any, xy: Sequence[float]) -> bool:

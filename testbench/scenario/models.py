@@ -513,11 +513,17 @@ class Scenario(StrictModel):
     expect: Expect | None = Field(None, description="what must hold after the run")
 
     _source_path: Path | None = PrivateAttr(None)
+    _warnings: tuple[str, ...] = PrivateAttr(())
 
     @property
     def source_path(self) -> Path | None:
         """The file it was loaded from (None when parsed from text)."""
         return self._source_path
+
+    @property
+    def warnings(self) -> tuple[str, ...]:
+        """`FILE:LINE: warning: ...` for what loads but is probably not meant, in line order."""
+        return self._warnings
 
     @field_validator("instruction")
     @classmethod

@@ -1,10 +1,10 @@
-"""Where a world's objects stand: not in a wall, and not in each other.
+"""Where a world's objects stand: not in a wall, not in each other, and not facing a wall.
 
 Objects that block motion stand on the floor; one may touch a wall or another object (pressed
 into it up to FLUSH_TOLERANCE_M, a placement measured to the centimetre) but not stand in it:
 the simulator would start with bodies inside each other. Objects that do not block motion
 are not checked: a picture hangs on a wall, a rug lies under furniture. World frame x east,
-y north, metres.
+y north, metres; an object's front faces its yaw + 90 degrees (testbench.world.assets).
 """
 
 from __future__ import annotations
@@ -28,11 +28,35 @@ from testbench.world.convex import (
 from testbench.world.layout import Layout, PlacedObject
 
 FLUSH_TOLERANCE_M = 0.02  # how far an object may press into a wall or another one
+FRONT_CLEARANCE_M = 0.3  # less free floor than this in front of an object earns a warning
 MAX_LISTED = 3  # overlaps named in one message; the rest are counted
 MAX_OVERLAP_ISSUES = 20  # then the check stops: the first ones are enough to start fixing
 # Pairs close enough to need the exact test, over the whole check (a few seconds of work):
 # a world that crowds more together is refused rather than checked for minutes.
 MAX_CLOSE_PAIRS = 200_000
+
+# Classes used from their front (the seat of a sofa or chair, a screen, doors, shelves, the
+# basin of a sink, the opening of a fireplace, the keys of a piano, the knee space of a desk).
+# Not a bed (its headboard is at one end of its length: either long side may stand against a
+# wall), a bathtub (alike on every side), a staircase (its foot is at its back), nor the
+# classes with no front: table, rug, plant, lamp, trash_can, picture, door.
+FRONT_CLASSES = frozenset(
+    {
+        "armchair",
+        "bookshelf",
+        "cabinet",
+        "chair",
+        "counter",
+        "desk",
+        "fireplace",
+        "piano",
+        "refrigerator",
+        "sink",
+        "sofa",
+        "toilet",
+        "tv",
+    }
+)
 
 
 @dataclass(frozen=True)
@@ -81,6 +105,35 @@ def check_placements(layout: Layout, add: AddIssue) -> None:
             f"world.objects: more than {MAX_CLOSE_PAIRS:,} pairs of objects and walls stand close "
             "enough together to need an exact overlap test: too crowded to check",
         )
+
+
+def front_warnings(layout: Layout, add: AddIssue) -> None:
+    """A warning for each object of FRONT_CLASSES whose front faces a wall nearer than
+    FRONT_CLEARANCE_M, with the yaw that turns it round when that faces open floor."""
+    walls = _obstacles(layout, leaves=False)
+    fronted = [(i, o) for i, o in enumerate(layout.objects) if o.class_name in FRONT_CLASSES]
+    index = _index([bounding_box(o.footprint) for _, o in fronted], walls)
+    budget = _Budget()
+    for i, obj in fronted:
+        probe = _front_probe(obj, 1.0)
+        near = [walls[m] for m in index.near(bounding_box(probe))]
+        if not budget.spend(len(near)):
+            return
+        gap = _gap_m(obj, probe, near, 1.0)
+        if gap is None:
+            continue
+        yaw_deg = math.degrees(obj.yaw_rad)
+        message = (
+            f"world.objects.{i} ({obj.name} at {_fmt(obj.centre_xy)}, yaw {yaw_deg:g}) faces a "
+            f"wall {gap:.2f} m in front of it: its front faces yaw + 90 degrees "
+            f"({_facing(yaw_deg + 90.0)})"
+        )
+        back = _front_probe(obj, -1.0)
+        behind = [walls[m] for m in index.near(bounding_box(back))]
+        if _gap_m(obj, back, behind, -1.0) is None:
+            turned = (yaw_deg + 180.0) % 360.0
+            message += f"; yaw {turned:g} turns it to face {_facing(turned + 90.0)}"
+        add(("world", "objects", i), message)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -199,6 +252,48 @@ def _index(query_boxes: Sequence[Box], obstacles: Sequence[_Obstacle]) -> BoxInd
 
 
 # ---------------------------------------------------------------------------------------------
+# fronts
+
+
+def _front_probe(obj: PlacedObject, side: float) -> Polygon:
+    """The strip of floor FRONT_CLEARANCE_M deep along the object's front (side 1) or back
+    (side -1), a little narrower than the object so a wall it stands flush beside is not in it.
+    """
+    length, depth = obj.size_m[0], obj.size_m[1]
+    margin = min(2.5 * FLUSH_TOLERANCE_M, length / 4)
+    ux, uy = math.cos(obj.yaw_rad), math.sin(obj.yaw_rad)
+    fx, fy = -uy * side, ux * side
+    near_d, far_d = depth / 2, depth / 2 + FRONT_CLEARANCE_M
+    half = length / 2 - margin
+    cx, cy = obj.centre_xy
+    corners = [(-half, near_d), (half, near_d), (half, far_d), (-half, far_d)]
+    # local (along, out) -> world; counter-clockwise for either side
+    pts = [(cx + ux * a + fx * o, cy + uy * a + fy * o) for a, o in corners]
+    return tuple(pts if side > 0 else reversed(pts))
+
+
+def _gap_m(
+    obj: PlacedObject, probe: Polygon, walls: Sequence[_Obstacle], side: float
+) -> float | None:
+    """Free floor from the object's front (or back) to the nearest wall in the probe, or None."""
+    top = obj.base_z_m + obj.size_m[2]
+    fx, fy = -math.sin(obj.yaw_rad) * side, math.cos(obj.yaw_rad) * side
+    cx, cy = obj.centre_xy
+    best: float | None = None
+    for wall in walls:
+        if wall.z_range_m[0] >= top:  # a header above a doorway, over the object's top
+            continue
+        inside = intersection(probe, wall.footprint)
+        if len(inside) < 3 or _area_m2(inside) < 1e-6:
+            continue
+        gap = min((x - cx) * fx + (y - cy) * fy for x, y in inside) - obj.size_m[1] / 2
+        gap = max(0.0, gap)
+        if best is None or gap < best:
+            best = gap
+    return best
+
+
+# ---------------------------------------------------------------------------------------------
 # small helpers
 
 
@@ -208,6 +303,15 @@ def _z_range(obj: PlacedObject) -> tuple[float, float]:
 
 def _z_overlap(a: tuple[float, float], b: tuple[float, float]) -> bool:
     return a[0] < b[1] and b[0] < a[1]
+
+
+def _area_m2(polygon: Polygon) -> float:
+    n = len(polygon)
+    twice = sum(
+        polygon[k][0] * polygon[(k + 1) % n][1] - polygon[(k + 1) % n][0] * polygon[k][1]
+        for k in range(n)
+    )
+    return abs(twice) / 2
 
 
 _COMPASS = (
@@ -227,6 +331,10 @@ def _compass(angle_deg: float) -> str | None:
     a = angle_deg % 360.0
     k = round(a / 45.0) % 8
     return _COMPASS[k] if abs((a - 45.0 * k + 180.0) % 360.0 - 180.0) < 1.0 else None
+
+
+def _facing(angle_deg: float) -> str:
+    return _compass(angle_deg) or f"{angle_deg % 360.0:.0f} degrees"
 
 
 def _heading(direction_xy: tuple[float, float]) -> str:
@@ -249,4 +357,10 @@ def _fmt(p: Sequence[float]) -> str:
     return f"[{p[0]:g}, {p[1]:g}]"
 
 
-__all__ = ["FLUSH_TOLERANCE_M", "check_placements"]
+__all__ = [
+    "FLUSH_TOLERANCE_M",
+    "FRONT_CLASSES",
+    "FRONT_CLEARANCE_M",
+    "check_placements",
+    "front_warnings",
+]

@@ -1,4 +1,4 @@
-"""`testbench validate` on where objects stand: in walls, in each other.
+"""`testbench validate` on where objects stand: in walls, in each other, fronts facing walls.
 
 Every case goes through testbench.cli.main(["validate", FILE]) as a user runs it; the world is
 conftest's: a hall [0, 12] x [0, 4] (its north wall's face at y = 3.95) and a lounge beside it.
@@ -6,11 +6,17 @@ conftest's: a hall [0, 12] x [0, 4] (its north wall's face at y = 3.95) and a lo
 
 from __future__ import annotations
 
+import logging
 from pathlib import Path
 
 import pytest
 
 from testbench.cli import main
+from testbench.scenario import parse_scenario
+from testbench.scenario.models import World
+from testbench.scenario.placement import FRONT_CLASSES, front_warnings
+from testbench.world.assets import default_catalogue
+from testbench.world.layout import build_layout
 
 TABLE_LINE = "    - {class: table, at: [15, 2], size: [1.2, 0.8, 0.75], color: [0.6, 0.4, 0.2]}\n"
 FIRST_ADDED_LINE = 16  # objects added after the table start here
@@ -108,3 +114,79 @@ def test_pressed_past_the_tolerance_is_rejected(
     status, _, err = validate(tmp_path, text, capsys)
     assert status == 2
     assert "(sofa_2 at [6, 3.53]) overlaps the wall [-0.05, 4]-[12.05, 4] by 0.030 m" in err
+
+
+def test_a_front_facing_a_wall_is_a_warning_with_the_yaw_that_turns_it(
+    tmp_path: Path, valid_text: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # yaw 0: the front faces north, onto the wall 5 cm away
+    text = with_objects(valid_text, "{class: refrigerator, at: [8, 3.55]}")
+    status, out, err = validate(tmp_path, text, capsys)
+    path = tmp_path / "scenario.yaml"
+    assert status == 0
+    assert out == f"{path}: ok\n"
+    assert err == (
+        f"{path}:{FIRST_ADDED_LINE}: warning: world.objects.3 (refrigerator_1 at [8, 3.55], "
+        "yaw 0) faces a wall 0.05 m in front of it: its front faces yaw + 90 degrees (north); "
+        "yaw 180 turns it to face south"
+    )
+
+
+@pytest.mark.parametrize(
+    "obj",
+    [
+        "{class: refrigerator, at: [8, 3.55], yaw: 180}",  # its back to the wall
+        "{class: table, at: [8, 3.55]}",  # no front
+        "{class: refrigerator, at: [8, 3.2]}",  # 0.40 m of floor in front of it
+    ],
+)
+def test_no_warning_when_the_front_is_free(
+    tmp_path: Path, valid_text: str, capsys: pytest.CaptureFixture[str], obj: str
+) -> None:
+    status, _, err = validate(tmp_path, with_objects(valid_text, obj), capsys)
+    assert (status, err) == (0, "")
+
+
+def test_no_turn_is_suggested_when_the_back_faces_a_wall_too() -> None:
+    # a cabinet 0.45 m deep in an alcove 0.55 m deep between the walls' faces
+    world = World.model_validate(
+        {
+            "rooms": [{"min": [0, 0], "max": [3, 0.65]}],
+            "objects": [{"class": "cabinet", "at": [1.5, 0.325]}],
+        }
+    )
+    warnings: list[str] = []
+    front_warnings(build_layout(world), lambda path, message: warnings.append(message))
+    assert warnings == [
+        "world.objects.0 (cabinet_1 at [1.5, 0.325], yaw 0) faces a wall 0.05 m in front of it: "
+        "its front faces yaw + 90 degrees (north)"
+    ]
+
+
+def test_front_classes_are_asset_classes() -> None:
+    assert set(default_catalogue().names) >= FRONT_CLASSES
+
+
+def test_run_logs_the_warnings_once_before_the_episode(
+    tmp_path: Path,
+    valid_text: str,
+    monkeypatch: pytest.MonkeyPatch,
+    caplog: pytest.LogCaptureFixture,
+) -> None:
+    import testbench.runner.api as api
+
+    class Started(Exception):
+        pass
+
+    def episode(*args: object, **kwargs: object) -> None:
+        raise Started
+
+    monkeypatch.setattr(api, "run_episode", episode)
+    text = with_objects(valid_text, "{class: refrigerator, at: [8, 3.55]}")
+    scenario = parse_scenario(text, "fridge.yaml")
+    assert len(scenario.warnings) == 1
+    with caplog.at_level(logging.WARNING), pytest.raises(Started):
+        api.run_scenario(scenario, out_dir=tmp_path / "run", record=False)
+    logged = [r.getMessage() for r in caplog.records if "faces a wall" in r.getMessage()]
+    assert logged == [scenario.warnings[0]]
+    assert logged[0].startswith(f"fridge.yaml:{FIRST_ADDED_LINE}: warning: world.objects.3 ")

@@ -1,4 +1,8 @@
-"""`testbench validate FILE...`: check scenario files against format testbench/v1."""
+"""`testbench validate FILE...`: check scenario files against format testbench/v1.
+
+Errors and warnings go to stderr as `FILE:LINE: ...`; `FILE: ok` to stdout for each usable
+file, warnings or not. Exit 2 if any file has an error.
+"""
 
 from __future__ import annotations
 
@@ -24,10 +28,12 @@ def run(args: argparse.Namespace) -> int:
     bad = 0
     for path in args.files:
         try:
-            load_scenario(path, args.overrides)
+            scenario = load_scenario(path, args.overrides)
         except ScenarioError as exc:
             bad += 1
             print(str(exc), file=sys.stderr)
         else:
+            for warning in scenario.warnings:
+                print(warning, file=sys.stderr)
             print(f"{path}: ok")
     return 2 if bad else 0
