@@ -16,10 +16,10 @@ world:
     - {class: plant, at: [0.35, 1.65]}
     - {class: picture, at: [7.0, 0.07]}
     - {class: trash_can, at: [13.6, 0.3]}
-    - {class: desk, at: [5.5, 6.6]}
+    - {class: desk, at: [5.5, 6.6], yaw: 180}
     - {class: chair, at: [5.5, 5.9], yaw: 180}
     - {class: cabinet, at: [3.3, 4.5], yaw: 270}
-    - {class: cabinet, at: [9.0, 6.7]}
+    - {class: cabinet, at: [9.0, 6.7], yaw: 180}
     - {class: bookshelf, at: [13.775, 5.0], yaw: 90}
 
 robot:

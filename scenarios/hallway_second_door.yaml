@@ -20,12 +20,12 @@ world:
     - {at: [6.0, 5.5], width: 1.2}
   objects:
     - {class: bed, at: [2.15, 1.1], yaw: 90}
-    - {class: cabinet, at: [0.4, 0.5], yaw: 90, size: [0.5, 0.45, 0.6]}
+    - {class: cabinet, at: [0.4, 0.5], yaw: 270, size: [0.5, 0.45, 0.6]}
     - {class: bed, at: [6.45, 1.1], yaw: 90}
-    - {class: cabinet, at: [4.7, 0.5], yaw: 90, size: [0.5, 0.45, 0.6]}
+    - {class: cabinet, at: [4.7, 0.5], yaw: 270, size: [0.5, 0.45, 0.6]}
     - {class: cabinet, at: [8.25, 2.0], yaw: 90, size: [1.2, 0.6, 2.0], id: wardrobe}
     - {class: bed, at: [10.8, 1.1], yaw: 90}
-    - {class: cabinet, at: [9.0, 0.5], yaw: 90, size: [0.5, 0.45, 0.6]}
+    - {class: cabinet, at: [9.0, 0.5], yaw: 270, size: [0.5, 0.45, 0.6]}
     - {class: desk, at: [12.6, 2.5], yaw: 90}
     - {class: toilet, at: [0.5, 8.5], yaw: 270}
     - {class: sink, at: [3.65, 8.0], yaw: 90}

@@ -11,9 +11,9 @@ world:
   doors:
     - {at: [6, 2.5], width: 1.6}
   objects:
-    - {class: refrigerator, at: [0.45, 4.5]}
-    - {class: sink, at: [1.7, 4.65]}
-    - {class: counter, at: [3.0, 4.6]}
+    - {class: refrigerator, at: [0.45, 4.5], yaw: 180}
+    - {class: sink, at: [1.7, 4.65], yaw: 180}
+    - {class: counter, at: [3.0, 4.6], yaw: 180}
     - {class: trash_can, at: [4.3, 4.7]}
     - {class: rug, at: [8.0, 2.5], size: [2.6, 2.0, 0.01]}
     - {class: table, at: [8.0, 2.5]}

@@ -21,7 +21,7 @@ world:
     - {class: bookshelf, at: [6.77, 5.3], yaw: 90}
     - {class: plant, at: [6.6, 0.4]}
     - {class: picture, at: [6.93, 3.0], yaw: 90}
-    - {class: cabinet, at: [-1.2, 4.3], yaw: 90}
+    - {class: cabinet, at: [-1.2, 4.3], yaw: 270}
 
 robot:
   model: hexmove_trigger_a

@@ -13,7 +13,7 @@ world:
   objects:
     - {class: plant, at: [0.5, 1.7]}
     - {class: trash_can, at: [11.5, 0.5]}
-    - {class: desk, at: [3.0, 6.45]}
+    - {class: desk, at: [3.0, 6.45], yaw: 180}
     - {class: chair, at: [3.0, 5.8], yaw: 180}
     - {class: cabinet, at: [0.45, 4.5], yaw: 270}
     - {class: table, at: [7.8, 4.8]}

@@ -13,7 +13,7 @@ world:
   objects:
     - {class: piano, at: [4.0, 4.6], yaw: 180}
     - {class: chair, at: [4.0, 3.95], id: piano_stool, size: [0.6, 0.35, 0.5]}
-    - {class: armchair, at: [0.8, 4.3]}
+    - {class: armchair, at: [0.8, 4.3], yaw: 180}
     - {class: lamp, at: [1.6, 4.6]}
     - {class: bookshelf, at: [6.77, 2.5], yaw: 90}
     - {class: rug, at: [4.5, 2.0], size: [2.4, 1.6, 0.01]}

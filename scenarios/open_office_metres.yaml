@@ -11,11 +11,11 @@ world:
   doors:
     - {at: [0, 1.5], width: 1.0}
   objects:
-    - {class: desk, at: [2.0, 6.6]}
+    - {class: desk, at: [2.0, 6.6], yaw: 180}
     - {class: chair, at: [2.0, 5.95], yaw: 180}
-    - {class: desk, at: [4.0, 6.6]}
+    - {class: desk, at: [4.0, 6.6], yaw: 180}
     - {class: chair, at: [4.0, 5.95], yaw: 180}
-    - {class: desk, at: [6.0, 6.6]}
+    - {class: desk, at: [6.0, 6.6], yaw: 180}
     - {class: chair, at: [6.0, 5.95], yaw: 180}
     - {class: bookshelf, at: [8.77, 4.5], yaw: 90}
     - {class: bookshelf, at: [8.77, 3.5], yaw: 90}

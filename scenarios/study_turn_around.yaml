@@ -15,14 +15,14 @@ world:
   objects:
     - {class: desk, at: [7.6, 7], yaw: 90}
     - {class: chair, at: [7.0, 7], yaw: 270, id: desk_chair}
-    - {class: bookshelf, at: [5.6, 8.75]}
+    - {class: bookshelf, at: [5.6, 8.75], yaw: 180}
     - {class: armchair, at: [7.4, 5.6]}
     - {class: lamp, at: [7.6, 8.6]}
     - {class: picture, at: [6.0, 5.07]}
     - {class: staircase, at: [3.25, 1.6]}
     - {class: plant, at: [3.25, 8.6]}
     - {class: bathtub, at: [5.0, 2.0]}
-    - {class: toilet, at: [6.6, 2.0], yaw: 180}
+    - {class: toilet, at: [6.6, 2.0], yaw: 0}
     - {class: sink, at: [6.65, 4.0], yaw: 90}
 
 robot:

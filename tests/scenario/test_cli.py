@@ -32,6 +32,7 @@ def test_every_starter_scenario_validates() -> None:
     out = run_testbench("validate", *files)
     assert out.returncode == 0, out.stderr
     assert out.stdout.splitlines() == [f"{f}: ok" for f in files]
+    assert ": warning: " not in out.stderr  # every front faces the room
 
 
 def test_bad_files_exit_2_with_file_line_and_no_traceback(tmp_path: Path, valid_text: str) -> None:
