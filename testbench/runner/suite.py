@@ -1,25 +1,28 @@
-"""The scenario suite: every scenario (x seeds) in worker processes, summary.json/.md and JUnit.
+"""The scenario suite: every scenario (x seeds) on an engine, summary.json/.md and JUnit.
 
 Each run writes its own artefacts under OUT/<scenario>-seed<N>/; a run that crashes is reported
-as an error for that run and never stops the others.
+as an error for that run and never stops the others. An engine (testbench.runner.engines: local
+worker processes or Ray) only submits jobs and yields (index, row) as runs finish; everything
+after that (progress, summary, JUnit) is one path whatever ran the jobs.
 """
 
 from __future__ import annotations
 
-import concurrent.futures as futures
 import json
 import logging
 import math
-import multiprocessing
 import time
 import traceback
 import xml.etree.ElementTree as ET
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from testbench.errors import BadInputError, ScenarioError
+
+if TYPE_CHECKING:
+    from testbench.runner.engines import Engine
 
 log = logging.getLogger(__name__)
 
@@ -28,7 +31,10 @@ SUMMARY_METRICS = ("sr", "spl", "ne", "osr", "ndtw", "sdtw")
 
 @dataclass(frozen=True)
 class SuiteJob:
-    """One run: a scenario file with its overrides and seed, into its own folder."""
+    """One run: a scenario file with its overrides and seed, into its own folder.
+
+    `source_text` is the file's text as read when the suite was planned, so a worker on another
+    machine needs the package only, not the scenario files."""
 
     path: str
     name: str
@@ -36,6 +42,11 @@ class SuiteJob:
     overrides: tuple[str, ...]
     out_dir: str
     record: bool
+    source_text: str = ""
+
+    @property
+    def label(self) -> str:
+        return f"{self.name} seed {self.seed}"
 
 
 @dataclass
@@ -52,6 +63,7 @@ class Summary:
     runs: list[dict[str, Any]] = field(default_factory=list)
     wall_time_s: float = 0.0
     out_dir: str = ""
+    engine: str = "local"
     # the same means over the runs whose scenario expects success (`expect: {success: true}`)
     expecting_success: dict[str, Any] = field(default_factory=dict)
 
@@ -69,6 +81,9 @@ class Summary:
             ),
             "expecting_success": self.expecting_success,
             "wall_time_s": self.wall_time_s,
+            "engine": self.engine,
+            "retried": [_run_ref(r, "retried") for r in self.runs if r.get("retried")],
+            "errors": [_run_ref(r, "expect_failures") for r in self.runs if r.get("error")],
             "runs": self.runs,
         }
 
@@ -134,6 +149,7 @@ def plan_jobs(
         except ScenarioError as exc:
             problems.append(str(exc))
             continue
+        text = path.read_text(encoding="utf-8")
         for k in range(seeds):
             seed = scenario.seed + k
             jobs.append(
@@ -144,6 +160,7 @@ def plan_jobs(
                     tuple(overrides),
                     str(out_dir / f"{scenario.name}-seed{seed}"),
                     record,
+                    text,
                 )
             )
     if problems:
@@ -160,16 +177,18 @@ def run_job(job: SuiteJob) -> dict[str, Any]:
     logging.basicConfig(level=logging.WARNING)
     from testbench.runner.api import run_scenario
     from testbench.runner.episode import RunOptions
-    from testbench.scenario import load_scenario
+    from testbench.scenario.loader import parse_scenario
 
     try:
-        scenario = load_scenario(job.path, job.overrides)
+        text = job.source_text or Path(job.path).read_text(encoding="utf-8")
+        scenario = parse_scenario(text, job.path, job.overrides)
+        scenario._source_path = Path(job.path)  # as load_scenario does: results name the file
         result = run_scenario(
             scenario,
             RunOptions(seed=job.seed),
             Path(job.out_dir),
             record=job.record,
-            source_text=Path(job.path).read_text(encoding="utf-8"),
+            source_text=text,
             overrides=job.overrides,
         )
         row = result.to_json_dict()
@@ -182,15 +201,20 @@ def run_job(job: SuiteJob) -> dict[str, Any]:
 
         # input the run refused (exit 2 from `testbench run`) is not a crash of the software
         how = "run refused" if isinstance(exc, TestbenchError) else "run crashed"
-        return {
-            "scenario": job.name,
-            "seed": job.seed,
-            "scenario_file": job.path,
-            "out_dir": job.out_dir,
-            "expect_met": False,
-            "expect_failures": [f"{how}: {type(exc).__name__}: {exc}"],
-            "error": traceback.format_exc(limit=8),
-        }
+        return error_row(job, f"{how}: {type(exc).__name__}: {exc}", traceback.format_exc(limit=8))
+
+
+def error_row(job: SuiteJob, reason: str, detail: str = "") -> dict[str, Any]:
+    """The row of a run that produced no result (it crashed, or its worker died)."""
+    return {
+        "scenario": job.name,
+        "seed": job.seed,
+        "scenario_file": job.path,
+        "out_dir": job.out_dir,
+        "expect_met": False,
+        "expect_failures": [reason],
+        "error": detail or reason,
+    }
 
 
 def run_suite(
@@ -202,42 +226,39 @@ def run_suite(
     overrides: Sequence[str] = (),
     record: bool = True,
     progress: Callable[[int, int, dict[str, Any]], None] | None = None,
+    engine: str | Engine = "local",
+    address: str | None = None,
+    shared_out: bool = False,
 ) -> Summary:
-    """Run every scenario x seed; write OUT/summary.json, OUT/summary.md and the JUnit file."""
+    """Run every scenario x seed; write OUT/summary.json, OUT/summary.md and the JUnit file.
+
+    `engine` is "local" (worker processes here), "ray" (a local Ray instance with `workers`
+    CPUs, or the cluster at `address`), or an Engine; `shared_out`: Ray workers write into OUT
+    directly (it is on storage every node sees) instead of sending each run's folder back."""
     from testbench.runner.api import default_out_dir
+    from testbench.runner.engines import make_engine
 
     files = expand_paths(list(paths))
+    runner = (
+        make_engine(engine, workers, address=address, shared_out=shared_out)
+        if isinstance(engine, str)
+        else engine
+    )
     out = out_dir or default_out_dir("suite")
+    if shared_out:
+        out = out.resolve()  # the same path on every node
     out.mkdir(parents=True, exist_ok=True)
     jobs = plan_jobs(files, out, seeds, overrides, record)
     t0 = time.perf_counter()
     rows: list[dict[str, Any] | None] = [None] * len(jobs)
-    if workers <= 1:
-        for i, job in enumerate(jobs):
-            rows[i] = run_job(job)
-            if progress:
-                progress(i + 1, len(jobs), rows[i] or {})
-    else:
-        context = multiprocessing.get_context("spawn")
-        with futures.ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-            pending = {pool.submit(run_job, job): i for i, job in enumerate(jobs)}
-            for done, fut in enumerate(futures.as_completed(pending), start=1):
-                i = pending[fut]
-                try:
-                    rows[i] = fut.result()
-                except Exception as exc:  # the worker process itself died
-                    rows[i] = {
-                        "scenario": jobs[i].name,
-                        "seed": jobs[i].seed,
-                        "expect_met": False,
-                        "expect_failures": [f"worker died: {exc}"],
-                        "error": str(exc),
-                    }
-                if progress:
-                    progress(done, len(jobs), rows[i] or {})
+    for done, (i, row) in enumerate(runner.run(jobs), start=1):
+        rows[i] = row
+        if progress:
+            progress(done, len(jobs), row)
     runs = [r for r in rows if r is not None]
     summary = summarise(runs, time.perf_counter() - t0)
     summary.out_dir = str(out)
+    summary.engine = runner.name
     (out / "summary.json").write_text(json.dumps(summary.to_json_dict(), indent=2) + "\n")
     (out / "summary.md").write_text(summary_markdown(summary))
     if junit is not None:
@@ -293,6 +314,7 @@ def summary_markdown(summary: Summary) -> str:
         f"SDTW {summary.sdtw:.2f}.",
         "",
         *_expecting_lines(summary),
+        *_engine_lines(summary),
         "| scenario | seed | agent | success | NE (m) | SPL | nDTW | collisions | stop | "
         "expectation |",
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
@@ -327,6 +349,22 @@ def _expecting_lines(summary: Summary) -> list[str]:
         f"(the other {unexpected} expect something else or nothing).",
         "",
     ]
+
+
+def _engine_lines(summary: Summary) -> list[str]:
+    """Which runs were retried after their worker died, and which produced no result."""
+    lines = []
+    retried = [r for r in summary.runs if r.get("retried")]
+    if retried:
+        listed = "; ".join(f"{_run_name(r)} ({r['retried']})" for r in retried)
+        lines.append(f"Retried once after their worker died: {listed}.")
+    errors = [r for r in summary.runs if r.get("error")]
+    if errors:
+        listed = "; ".join(
+            f"{_run_name(r)} ({'; '.join(r.get('expect_failures', []))})" for r in errors
+        )
+        lines.append(f"No result (errors): {listed}.")
+    return [*lines, ""] if lines else []
 
 
 def write_junit(summary: Summary, path: Path) -> None:
@@ -372,6 +410,19 @@ def write_junit(summary: Summary, path: Path) -> None:
         )
     path.parent.mkdir(parents=True, exist_ok=True)
     ET.ElementTree(suite).write(path, encoding="utf-8", xml_declaration=True)
+
+
+def _run_name(row: dict[str, Any]) -> str:
+    return f"{row.get('scenario')} seed {row.get('seed')}"
+
+
+def _run_ref(row: dict[str, Any], why_key: str) -> dict[str, Any]:
+    why = row.get(why_key)
+    return {
+        "scenario": row.get("scenario"),
+        "seed": row.get("seed"),
+        "why": "; ".join(why) if isinstance(why, list) else why,
+    }
 
 
 def _finite(value: float) -> float | None:

@@ -10,8 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from testbench.errors import BadInputError, ScenarioError
+from testbench.cli import main
 from testbench.cli.commands.suite import _row_text
+from testbench.errors import BadInputError, ScenarioError
 from testbench.runner.suite import expand_paths, plan_jobs, summarise, verdict, write_junit
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
@@ -115,6 +116,34 @@ def test_bad_files_stop_the_suite_before_anything_runs(tmp_path: Path) -> None:
     jobs = plan_jobs(expand_paths([SCENARIOS]), tmp_path, 2, (), False)
     assert len(jobs) == 2 * len(list(SCENARIOS.glob("*.yaml")))
     assert len({j.out_dir for j in jobs}) == len(jobs)
+
+
+def test_engine_ray_without_ray_names_the_extra(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setitem(sys.modules, "ray", None)  # `import ray` fails as if not installed
+    argv = ["suite", str(SCENARIOS / "hall.yaml"), "--engine", "ray", "--out", str(tmp_path)]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["testbench suite: --engine ray needs Ray: pip install 'gcvln-testbench[ray]'"]
+    assert not (tmp_path / "summary.json").exists()
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        (["--address", "auto"], "--address needs --engine ray"),
+        (["--shared-out"], "--shared-out needs --engine ray"),
+        (["--engine", "local", "--workers", "0"], "--workers must be at least 1"),
+    ],
+)
+def test_ray_options_without_ray_engine_are_bad_input(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], extra: list[str], message: str
+) -> None:
+    argv = ["suite", str(SCENARIOS / "hall.yaml"), "--out", str(tmp_path / "o"), *extra]
+    assert main(argv) == 2
+    assert message in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()
 
 
 @pytest.mark.slow

@@ -1,4 +1,4 @@
-"""`testbench suite`: run every scenario (x seeds) in worker processes, with JUnit output."""
+"""`testbench suite`: run every scenario (x seeds) in worker processes or on Ray, with JUnit."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from typing import Any
 from testbench.cli.options import add_set_option
 
 NAME = "suite"
-HELP = "run a library of scenarios in worker processes; summary.json, summary.md, JUnit"
+HELP = "run a library of scenarios in worker processes or on Ray; summary.json, summary.md, JUnit"
 ORDER = 20
 
 
@@ -22,6 +22,30 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--junit", metavar="FILE", help="write a JUnit XML report")
     add_set_option(parser, "override a key in every scenario, e.g. agent.ablation=no_backtracking")
     parser.add_argument("--no-record", action="store_true", help="do not write run.mcap files")
+    add_engine_options(parser)
+
+
+def add_engine_options(parser: argparse.ArgumentParser) -> None:
+    """--engine, --address, --shared-out (shared by `suite` and `sweep`)."""
+    parser.add_argument(
+        "--engine",
+        choices=("local", "ray"),
+        default="local",
+        help="local: worker processes on this machine (default); ray: a local Ray instance "
+        "with --workers CPUs, or the cluster at --address (pip install 'gcvln-testbench[ray]')",
+    )
+    parser.add_argument(
+        "--address",
+        metavar="ADDR",
+        help="with --engine ray: join this cluster (auto, or ray://host:port) instead of "
+        "starting a local instance; the cluster's CPUs then set the parallelism",
+    )
+    parser.add_argument(
+        "--shared-out",
+        action="store_true",
+        help="with --engine ray: --out is on storage every node sees, workers write into it "
+        "directly (default: each run's folder is sent back to this machine)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -61,6 +85,9 @@ def run(args: argparse.Namespace) -> int:
             overrides=args.overrides,
             record=not args.no_record,
             progress=progress,
+            engine=args.engine,
+            address=args.address,
+            shared_out=args.shared_out,
         )
     print(Path(summary.out_dir, "summary.md").read_text())
     print(summary.headline())
@@ -72,4 +99,5 @@ def _row_text(row: dict[str, Any]) -> str:
     from testbench.runner.suite import verdict
 
     reached = "reached the goal" if row.get("success") else "did not reach the goal"
-    return f"{row.get('scenario')} seed {row.get('seed')}: {verdict(row)} ({reached})"
+    retried = f", retried after {row['retried']}" if row.get("retried") else ""
+    return f"{row.get('scenario')} seed {row.get('seed')}: {verdict(row)} ({reached}{retried})"
