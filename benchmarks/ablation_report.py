@@ -2,7 +2,8 @@
 
 Two modes:
   plan   the method on each scenario's fully known map (`testbench plan`): seconds per run;
-  drive  full episodes through the simulator (`testbench suite`): perception, driving, physics.
+  drive  full episodes through the simulator, one `testbench sweep` over agent.ablation
+         (--engine ray spreads it over a Ray cluster): perception, driving, physics.
 Each row is the mean over scenarios x seeds with a 95 % bootstrap interval; the paper's R2R-CE
 val-unseen numbers stand beside ours (they are not comparable in absolute terms: another
 benchmark, success radius 3 m; the ordering of the rows is what should agree).
@@ -30,6 +31,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from gcvln.config import Ablation  # noqa: E402
+from testbench.runner.stats import bootstrap_interval  # noqa: E402
 
 # Paper, table 3 (R2R-CE val-unseen): NE, OSR, SR, SPL.
 PAPER = {
@@ -74,7 +76,6 @@ GROUP_TREE = (
     "no_backtracking",
     "none",
 )
-BOOTSTRAP_RESAMPLES = 2000
 
 
 def scenario_files(folder: Path) -> list[Path]:
@@ -128,37 +129,38 @@ def plan_rows(files: Sequence[Path], ablation: str, seeds: int) -> list[dict[str
 
 
 def drive_rows(
-    files: Sequence[Path], ablation: str, seeds: int, workers: int, out: Path
-) -> list[dict[str, Any]]:
-    from testbench.runner.suite import run_suite
+    files: Sequence[Path],
+    ablations: Sequence[str],
+    seeds: int,
+    workers: int,
+    out: Path,
+    engine: str = "local",
+    address: str | None = None,
+) -> dict[str, list[dict[str, Any]]]:
+    """Full episodes: one sweep over `agent.ablation` (a suite per ablation under
+    OUT/agent.ablation=<name>/, OUT/sweep.json and sweep.md); each ablation's result rows."""
+    from testbench.runner.sweep import point_name, run_sweep
 
-    def progress(done: int, total: int, row: dict[str, Any]) -> None:
+    def progress(point: str, done: int, total: int, row: dict[str, Any]) -> None:
         outcome = "ok" if row.get("success") else f"fail ({row.get('stop_reason')})"
         print(
-            f"  [{ablation} {done}/{total}] {row.get('scenario')} seed {row.get('seed')}: "
-            f"{outcome}",
+            f"  [{point} {done}/{total}] {row.get('scenario')} seed {row.get('seed')}: {outcome}",
             file=sys.stderr,
             flush=True,
         )
 
-    summary = run_suite(
+    result = run_sweep(
         list(files),
-        out / ablation,
-        workers=workers,
+        [f"agent.ablation={','.join(ablations)}"],
+        out,
         seeds=seeds,
-        overrides=[f"agent.ablation={ablation}"],
+        workers=workers,
         record=False,
+        engine=engine,
+        address=address,
         progress=progress,
     )
-    return summary.runs
-
-
-def bootstrap_interval(values: Sequence[float], rng: np.random.Generator) -> tuple[float, float]:
-    v = np.asarray([x for x in values if x is not None and math.isfinite(x)], dtype=float)
-    if len(v) == 0:
-        return (math.nan, math.nan)
-    means = rng.choice(v, size=(BOOTSTRAP_RESAMPLES, len(v)), replace=True).mean(axis=1)
-    return (float(np.percentile(means, 2.5)), float(np.percentile(means, 97.5)))
+    return {name: result.summaries[point_name({"agent.ablation": name})].runs for name in ablations}
 
 
 def aggregate(rows: Sequence[dict[str, Any]], seed: int = 0) -> dict[str, Any]:
@@ -235,6 +237,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--mode", choices=("plan", "drive"), default="plan")
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--engine", choices=("local", "ray"), default="local")
+    parser.add_argument("--address", help="with --engine ray: the cluster to join")
     parser.add_argument("--scenarios", type=Path, default=REPO / "scenarios")
     parser.add_argument("--out", type=Path, default=REPO / "runs" / "ablations")
     parser.add_argument("--ablations", nargs="*", default=[a.value for a in Ablation])
@@ -254,23 +258,28 @@ def main(argv: Sequence[str] | None = None) -> int:
     rows_by_name: dict[str, list[dict[str, Any]]] = {}
     args.out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
+    to_drive = []
     for name in args.ablations:
         t = time.perf_counter()
         stored = args.out / f"{args.mode}-{name}.json"
         if args.reuse and stored.exists():
-            rows = json.loads(stored.read_text())
+            rows_by_name[name] = json.loads(stored.read_text())
+        elif args.mode == "plan":
+            rows_by_name[name] = plan_rows(files, name, args.seeds)
+            stored.write_text(json.dumps(rows_by_name[name], indent=1, default=str))
+            print(f"  {name}: planned ({time.perf_counter() - t:.0f} s)", file=sys.stderr)
         else:
-            if args.mode == "plan":
-                rows = plan_rows(files, name, args.seeds)
-            else:
-                rows = drive_rows(files, name, args.seeds, args.workers, args.out)
-            stored.write_text(json.dumps(rows, indent=1, default=str))
-        results[name] = aggregate(rows)
-        rows_by_name[name] = rows
-        print(
-            f"  {name}: SR {results[name]['success']:.2f} ({time.perf_counter() - t:.0f} s)",
-            file=sys.stderr,
+            to_drive.append(name)
+    if to_drive:
+        driven = drive_rows(
+            files, to_drive, args.seeds, args.workers, args.out, args.engine, args.address
         )
+        for name, rows in driven.items():
+            (args.out / f"drive-{name}.json").write_text(json.dumps(rows, indent=1, default=str))
+            rows_by_name[name] = rows
+    for name in args.ablations:
+        results[name] = aggregate(rows_by_name[name])
+        print(f"  {name}: SR {results[name]['success']:.2f}", file=sys.stderr)
     table = format_table(results, args.mode) + lost_by_ablation(rows_by_name)
     (args.out / f"table-{args.mode}.txt").write_text(table + "\n")
     print(table)

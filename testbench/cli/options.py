@@ -17,4 +17,27 @@ def add_set_option(parser: argparse.ArgumentParser, help_text: str) -> None:
     )
 
 
-__all__ = ["add_set_option"]
+def add_engine_options(parser: argparse.ArgumentParser) -> None:
+    """--engine local|ray, --address ADDR, --shared-out (`suite` and `sweep`)."""
+    parser.add_argument(
+        "--engine",
+        choices=("local", "ray"),
+        default="local",
+        help="local: worker processes on this machine (default); ray: a local Ray instance "
+        "with --workers CPUs, or the cluster at --address (pip install 'gcvln-testbench[ray]')",
+    )
+    parser.add_argument(
+        "--address",
+        metavar="ADDR",
+        help="with --engine ray: join this cluster (auto, or ray://host:port) instead of "
+        "starting a local instance; the cluster's CPUs then set the parallelism",
+    )
+    parser.add_argument(
+        "--shared-out",
+        action="store_true",
+        help="with --engine ray: --out is on storage every node sees, workers write into it "
+        "directly (default: each run's folder is sent back to this machine)",
+    )
+
+
+__all__ = ["add_engine_options", "add_set_option"]

@@ -247,8 +247,8 @@ def run_suite(
     out = out_dir or default_out_dir("suite")
     if shared_out:
         out = out.resolve()  # the same path on every node
-    out.mkdir(parents=True, exist_ok=True)
     jobs = plan_jobs(files, out, seeds, overrides, record)
+    out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     rows: list[dict[str, Any] | None] = [None] * len(jobs)
     for done, (i, row) in enumerate(runner.run(jobs), start=1):
@@ -256,9 +256,21 @@ def run_suite(
         if progress:
             progress(done, len(jobs), row)
     runs = [r for r in rows if r is not None]
-    summary = summarise(runs, time.perf_counter() - t0)
+    return write_suite(runs, out, time.perf_counter() - t0, runner.name, junit)
+
+
+def write_suite(
+    runs: list[dict[str, Any]],
+    out: Path,
+    wall_time_s: float,
+    engine: str = "local",
+    junit: Path | None = None,
+) -> Summary:
+    """The summary of finished runs, written as OUT/summary.json, OUT/summary.md (and JUnit)."""
+    summary = summarise(runs, wall_time_s)
     summary.out_dir = str(out)
-    summary.engine = runner.name
+    summary.engine = engine
+    out.mkdir(parents=True, exist_ok=True)
     (out / "summary.json").write_text(json.dumps(summary.to_json_dict(), indent=2) + "\n")
     (out / "summary.md").write_text(summary_markdown(summary))
     if junit is not None:

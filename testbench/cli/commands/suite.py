@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from testbench.cli.options import add_set_option
+from testbench.cli.options import add_engine_options, add_set_option
 
 NAME = "suite"
 HELP = "run a library of scenarios in worker processes or on Ray; summary.json, summary.md, JUnit"
@@ -23,29 +23,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_set_option(parser, "override a key in every scenario, e.g. agent.ablation=no_backtracking")
     parser.add_argument("--no-record", action="store_true", help="do not write run.mcap files")
     add_engine_options(parser)
-
-
-def add_engine_options(parser: argparse.ArgumentParser) -> None:
-    """--engine, --address, --shared-out (shared by `suite` and `sweep`)."""
-    parser.add_argument(
-        "--engine",
-        choices=("local", "ray"),
-        default="local",
-        help="local: worker processes on this machine (default); ray: a local Ray instance "
-        "with --workers CPUs, or the cluster at --address (pip install 'gcvln-testbench[ray]')",
-    )
-    parser.add_argument(
-        "--address",
-        metavar="ADDR",
-        help="with --engine ray: join this cluster (auto, or ray://host:port) instead of "
-        "starting a local instance; the cluster's CPUs then set the parallelism",
-    )
-    parser.add_argument(
-        "--shared-out",
-        action="store_true",
-        help="with --engine ray: --out is on storage every node sees, workers write into it "
-        "directly (default: each run's folder is sent back to this machine)",
-    )
 
 
 def run(args: argparse.Namespace) -> int:
