@@ -15,6 +15,20 @@ from testbench.sim.faults import FaultSchedule
 from testbench.sim.simulation import Simulation
 
 
+def _remembered(label_filter: Callable[[str, str], bool]) -> Callable[[str, str], bool]:
+    """The filter with its answers kept: every frame asks the same few (prompt, class) pairs,
+    and a label matcher's answer for a pair does not change."""
+    answers: dict[tuple[str, str], bool] = {}
+
+    def matches(prompt: str, label: str) -> bool:
+        key = (prompt, label)
+        if key not in answers:
+            answers[key] = label_filter(prompt, label)
+        return answers[key]
+
+    return matches
+
+
 def noise_at(faults: FaultSchedule, t_s: float) -> DetectorNoise:
     """The detector noise of the faults active at simulated time t_s."""
     fps = faults.active("detector_false_positive", t_s)
@@ -32,11 +46,13 @@ def noise_at(faults: FaultSchedule, t_s: float) -> DetectorNoise:
 class FaultedSegmentationDetector:
     """Detector port: SegmentationDetector whose noise follows the fault schedule."""
 
+    uses_color = False  # it reads the segmentation mask: the camera may skip the colour image
+
     def __init__(self, sim: Simulation, label_filter: Callable[[str, str], bool]) -> None:
         labels = {iid: info.label for iid, info in sim.instances.items()}
         self._faults = sim.faults
         self._inner = SegmentationDetector(
-            labels, sim.faults.rng("detector"), label_filter=label_filter
+            labels, sim.faults.rng("detector"), label_filter=_remembered(label_filter)
         )
 
     def detect(self, frame: RgbdFrame, labels: Sequence[str]) -> list[Detection]:

@@ -46,6 +46,9 @@ class RunOptions:
     record_path: Path | None = None
     base: str = "sim"
     control_rate_hz: float = CONTROL_RATE_HZ
+    # render every camera frame in colour whether or not anything reads it (as before the
+    # camera rendered only what the run needs; the throughput bench's baseline)
+    full_render: bool = False
 
 
 @dataclass(frozen=True)
@@ -147,6 +150,8 @@ def _loop(
     trace.path_xy.append((float(last_xy[0]), float(last_xy[1])))
     trace.stamps_s.append(0.0)
     needs_camera = bool(getattr(agent, "needs_camera", True)) or recorder is not None
+    if not options.full_render:
+        _render_only_what_is_read(sim, agent, recorder, needs_camera)
     wall_t0 = time.perf_counter()
     next_progress_s = 0.0
     while True:
@@ -217,6 +222,18 @@ def _loop(
             ahead_s = now - (time.perf_counter() - wall_t0)
             if ahead_s > 0:
                 time.sleep(ahead_s)
+
+
+def _render_only_what_is_read(sim: Simulation, agent: Agent, recorder: Any, needs: bool) -> None:
+    """No frames when nothing reads them (the reference agent, unrecorded); no colour image
+    when no recording and the agent's detector declares it works without one
+    (`uses_color = False`, as the segmentation detector does). Depth, segmentation and every
+    random draw stay as they were, so results do not change."""
+    if not needs:
+        sim.stop_rendering()
+    perception = getattr(agent, "perception", None)
+    detector = getattr(perception, "detector", None)
+    sim.camera.color = recorder is not None or bool(getattr(detector, "uses_color", True))
 
 
 def episode_result(

@@ -31,6 +31,8 @@ log = logging.getLogger(__name__)
 RENDER_NEAR_M = 0.05
 # Rotation from the camera link (x forward, y left, z up) to its optical frame (rpy -90, 0, -90).
 LINK_TO_OPTICAL = rpy_matrix(-math.pi / 2.0, 0.0, -math.pi / 2.0)
+# The frame's `rgb` when nothing consumes colour (SimCamera.color False): no pixels at all.
+NO_COLOR = np.zeros((0, 0, 3), dtype=np.uint8)
 
 
 @dataclass(frozen=True)
@@ -118,9 +120,18 @@ class SimCamera:
             @ rpy_matrix(*(math.radians(a) for a in model.mount_rpy_deg))
             @ LINK_TO_OPTICAL
         )
-        self.last_world_pose: Pose3D | None = None
+        self._last_world_T: npt.NDArray[np.float64] | None = None
         self.frames_rendered = 0
         self.frames_dropped = 0
+        # False when nothing reads the colour image (no recording, a detector that works from
+        # the segmentation): frames then carry NO_COLOR; depth and segmentation are unchanged
+        self.color = True
+
+    @property
+    def last_world_pose(self) -> Pose3D | None:
+        """The optical frame's true world pose at the last rendered frame (computed on demand:
+        it costs as much as the rest of a frame's bookkeeping and is rarely asked for)."""
+        return None if self._last_world_T is None else pose3d_from_matrix(self._last_world_T)
 
     def optical_pose_world(self) -> npt.NDArray[np.float64]:
         """4x4 optical-frame-to-world transform at the true base pose."""
@@ -153,8 +164,12 @@ class SimCamera:
             shadow=0,
             physicsClientId=self._cid,
         )
-        rgb = np.ascontiguousarray(
-            np.asarray(rgba, dtype=np.uint8).reshape(k.height, k.width, 4)[:, :, :3]
+        rgb = (
+            np.ascontiguousarray(
+                np.asarray(rgba, dtype=np.uint8).reshape(k.height, k.width, 4)[:, :, :3]
+            )
+            if self.color
+            else NO_COLOR
         )
         depth = depth_from_zbuffer(
             np.asarray(zbuf).reshape(k.height, k.width), RENDER_NEAR_M, self._far_m
@@ -166,7 +181,7 @@ class SimCamera:
         depth_m = np.where(valid, depth, 0.0).astype(np.float32)
         segmentation = self._lut(np.asarray(seg, dtype=np.int32).reshape(k.height, k.width))
         odom_T = self._odom_matrix()
-        self.last_world_pose = pose3d_from_matrix(world_T)
+        self._last_world_T = world_T
         self.frames_rendered += 1
         return RgbdFrame(
             rgb=rgb,
@@ -176,6 +191,22 @@ class SimCamera:
             stamp_s=now_s,
             segmentation=segmentation,
         )
+
+    def pass_frame(self, now_s: float) -> None:
+        """A frame time with no picture: everything `render` does except rendering (the
+        before-render hook, the fault and noise draws), so a run that reads no frames stays
+        the same as one that renders them."""
+        if self._faults.sensor_stopped("camera", now_s):
+            return
+        drop_p = self._faults.probability("camera_dropout", now_s)
+        if drop_p > 0.0 and self._rng.random() < drop_p:
+            self.frames_dropped += 1
+            return
+        if self._before_render is not None:
+            self._before_render()
+        if self._sigma_at_2m(now_s) > 0.0:
+            k = self.intrinsics
+            self._rng.standard_normal((k.height, k.width))
 
     def _odom_matrix(self) -> npt.NDArray[np.float64]:
         odom = self._odom_base_pose()

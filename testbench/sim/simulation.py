@@ -164,6 +164,14 @@ class Simulation(ClosesOnExit):
         if self._gui:
             p.configureDebugVisualizer(p.COV_ENABLE_RENDERING, 1, physicsClientId=cid)
         self._closed = False
+        self._pass_unrendered_frames = False
+
+    def stop_rendering(self) -> None:
+        """Render no more frames (nothing reads them). Each frame time still does what a frame
+        does besides the picture (SimCamera.pass_frame: the wheels turn, whose collision shapes
+        take part in contacts; the camera's random draws), so nothing else changes."""
+        self.camera_enabled = False
+        self._pass_unrendered_frames = True
 
     # -- time -----------------------------------------------------------------------------
     def now_s(self) -> float:
@@ -194,9 +202,12 @@ class Simulation(ClosesOnExit):
         now = self.now_s()
         self.base.after_step(now)
         self.pose_sensor.update(self.base.pose, self.base.twist, now)
-        if self.camera_enabled and self._step % self.camera_period_steps == 0:
-            self._frame = self.camera.render(now)
-            self._frame_fresh = self._frame is not None
+        if self._step % self.camera_period_steps == 0:
+            if self.camera_enabled:
+                self._frame = self.camera.render(now)
+                self._frame_fresh = self._frame is not None
+            elif self._pass_unrendered_frames:
+                self.camera.pass_frame(now)
 
     def run_for(self, duration_s: float) -> None:
         """Step for duration_s of simulated time (rounded to whole steps)."""
