@@ -20,6 +20,9 @@ class LocalEngine:
         self.workers = workers
         self.job_fn = job_fn
 
+    def start(self) -> None:
+        """Nothing to connect to: worker processes start with the run."""
+
     def run(self, jobs: Sequence[SuiteJob]) -> Iterator[tuple[int, dict[str, Any]]]:
         if self.workers <= 1 or len(jobs) <= 1:
             for i, job in enumerate(jobs):

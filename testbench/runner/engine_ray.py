@@ -25,6 +25,7 @@ log = logging.getLogger(__name__)
 RAY_EXTRA = "pip install 'gcvln-testbench[ray]'"
 OBJECT_STORE_MB_BASE = 256  # a local instance's object store; larger returns spill to disk
 OBJECT_STORE_MB_PER_WORKER = 64
+CONNECT_CHECK_TIMEOUT_S = 5.0  # ray.init waits far longer (minutes) for an address that is down
 
 
 def import_ray() -> Any:
@@ -34,6 +35,21 @@ def import_ray() -> Any:
     except ImportError as exc:
         raise MissingDependencyError(f"--engine ray needs Ray: {RAY_EXTRA}") from exc
     return ray
+
+
+def check_reachable(address: str, timeout_s: float = CONNECT_CHECK_TIMEOUT_S) -> None:
+    """BadInputError (exit 2) when a `host:port` or `ray://host:port` address takes no TCP
+    connection within timeout_s; `auto` (and an address without a port) is left to Ray."""
+    import socket
+
+    host, sep, port = address.removeprefix("ray://").rpartition(":")
+    if not sep or not port.isdigit():
+        return
+    try:
+        with socket.create_connection((host or "127.0.0.1", int(port)), timeout=timeout_s):
+            pass
+    except OSError as exc:
+        raise BadInputError(f"cannot reach the Ray cluster at {address}: {exc}") from exc
 
 
 def run_remote(job: SuiteJob, shared_out: bool, job_fn: JobFn) -> tuple[dict[str, Any], bytes]:
@@ -70,10 +86,16 @@ class RayEngine:
         self.address = address
         self.shared_out = shared_out
         self.job_fn = job_fn or run_job
+        self._started: bool | None = None  # None: not connected; True: this started Ray
+
+    def start(self) -> None:
+        if self._started is None:
+            self._started = self._connect(import_ray())
 
     def run(self, jobs: Sequence[SuiteJob]) -> Iterator[tuple[int, dict[str, Any]]]:
         ray = import_ray()
-        started = self._connect(ray)
+        self.start()
+        started, self._started = bool(self._started), None  # the next run connects anew
         task = ray.remote(num_cpus=1, max_retries=0)(run_remote)
         pending: dict[Any, int] = {}
         first_death: dict[int, str] = {}
@@ -114,6 +136,8 @@ class RayEngine:
         (and so must stop) it. An instance already running in this process is used as it is."""
         if ray.is_initialized():
             return False
+        if self.address:
+            check_reachable(self.address)
         try:
             if self.address:
                 ray.init(address=self.address, log_to_driver=True)

@@ -19,9 +19,13 @@ JobFn = Callable[[SuiteJob], dict[str, Any]]
 
 
 class Engine(Protocol):
-    """Runs jobs; `name` is what summary.json calls it."""
+    """Runs jobs; `name` is what summary.json calls it. `start` connects to what runs them
+    (BadInputError, exit 2, when that fails) before anything is written; `run` starts it too
+    if it was not called."""
 
     name: str
+
+    def start(self) -> None: ...
 
     def run(self, jobs: Sequence[SuiteJob]) -> Iterator[tuple[int, dict[str, Any]]]: ...
 

@@ -248,6 +248,7 @@ def run_suite(
     if shared_out:
         out = out.resolve()  # the same path on every node
     jobs = plan_jobs(files, out, seeds, overrides, record)
+    runner.start()
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     rows: list[dict[str, Any] | None] = [None] * len(jobs)

@@ -153,6 +153,7 @@ def run_sweep(
         owner += [k] * len(point_jobs)
     if problems:
         raise ScenarioError("\n".join(problems))
+    runner.start()
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     runs: list[dict[int, dict[str, Any]]] = [{} for _ in points]

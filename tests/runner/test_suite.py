@@ -129,6 +129,21 @@ def test_engine_ray_without_ray_names_the_extra(
     assert not (tmp_path / "summary.json").exists()
 
 
+def test_an_unreachable_ray_address_is_exit_2_without_waiting(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    pytest.importorskip("ray")
+    import socket
+
+    with socket.socket() as sock:  # a port nothing listens on
+        sock.bind(("127.0.0.1", 0))
+        port = sock.getsockname()[1]
+    argv = ["suite", str(SCENARIOS / "hall.yaml"), "--engine", "ray", "--out", str(tmp_path / "o")]
+    assert main([*argv, "--address", f"127.0.0.1:{port}"]) == 2
+    assert f"cannot reach the Ray cluster at 127.0.0.1:{port}" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()
+
+
 @pytest.mark.parametrize(
     ("extra", "message"),
     [

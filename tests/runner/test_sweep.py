@@ -85,6 +85,9 @@ class FakeEngine:
     def __init__(self) -> None:
         self.jobs: list[SuiteJob] = []
 
+    def start(self) -> None:
+        pass
+
     def run(self, jobs: Sequence[SuiteJob]) -> Iterator[tuple[int, dict[str, Any]]]:
         self.jobs = list(jobs)
         for i in reversed(range(len(jobs))):
