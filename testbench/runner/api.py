@@ -72,7 +72,8 @@ def _yaml_scalar(value: Any) -> str:
 
 
 def suite(paths: Sequence[str | Path], **options: Any) -> Any:
-    """Run many scenarios in worker processes; see testbench.runner.suite.run_suite."""
+    """Run many scenarios in worker processes or on Ray (engine="ray"); see
+    testbench.runner.suite.run_suite."""
     from testbench.runner.suite import run_suite
 
     return run_suite([Path(p) for p in paths], **options)
