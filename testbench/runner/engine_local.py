@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import concurrent.futures as futures
 import multiprocessing
-from collections.abc import Iterator, Sequence
+from collections.abc import Generator, Sequence
 from typing import Any
 
 from testbench.runner.engines import JobFn
@@ -23,7 +23,7 @@ class LocalEngine:
     def start(self) -> None:
         """Nothing to connect to: worker processes start with the run."""
 
-    def run(self, jobs: Sequence[SuiteJob]) -> Iterator[tuple[int, dict[str, Any]]]:
+    def run(self, jobs: Sequence[SuiteJob]) -> Generator[tuple[int, dict[str, Any]], None, None]:
         if self.workers <= 1 or len(jobs) <= 1:
             for i, job in enumerate(jobs):
                 yield i, self.job_fn(job)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import dataclasses
 import logging
 import tempfile
-from collections.abc import Iterator, Sequence
+from collections.abc import Generator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -92,7 +92,7 @@ class RayEngine:
         if self._started is None:
             self._started = self._connect(import_ray())
 
-    def run(self, jobs: Sequence[SuiteJob]) -> Iterator[tuple[int, dict[str, Any]]]:
+    def run(self, jobs: Sequence[SuiteJob]) -> Generator[tuple[int, dict[str, Any]], None, None]:
         ray = import_ray()
         self.start()
         started, self._started = bool(self._started), None  # the next run connects anew

@@ -7,7 +7,7 @@ run's error row), and stops outstanding runs when the caller stops reading (Ctrl
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Generator, Sequence
 from typing import Any, Protocol
 
 from testbench.errors import BadInputError
@@ -27,7 +27,9 @@ class Engine(Protocol):
 
     def start(self) -> None: ...
 
-    def run(self, jobs: Sequence[SuiteJob]) -> Iterator[tuple[int, dict[str, Any]]]: ...
+    def run(
+        self, jobs: Sequence[SuiteJob]
+    ) -> Generator[tuple[int, dict[str, Any]], None, None]: ...
 
 
 def make_engine(

@@ -8,6 +8,7 @@ after that (progress, summary, JUnit) is one path whatever ran the jobs.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import math
@@ -252,10 +253,12 @@ def run_suite(
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     rows: list[dict[str, Any] | None] = [None] * len(jobs)
-    for done, (i, row) in enumerate(runner.run(jobs), start=1):
-        rows[i] = row
-        if progress:
-            progress(done, len(jobs), row)
+    # closed at once when the caller stops reading (Ctrl-C): the engine cancels what is left
+    with contextlib.closing(runner.run(jobs)) as stream:
+        for done, (i, row) in enumerate(stream, start=1):
+            rows[i] = row
+            if progress:
+                progress(done, len(jobs), row)
     runs = [r for r in rows if r is not None]
     return write_suite(runs, out, time.perf_counter() - t0, runner.name, junit)
 

@@ -9,6 +9,7 @@ overrides, the summary keys, 95 % intervals, failure counts), OUT/sweep.md the t
 
 from __future__ import annotations
 
+import contextlib
 import itertools
 import json
 import math
@@ -158,11 +159,12 @@ def run_sweep(
     t0 = time.perf_counter()
     runs: list[dict[int, dict[str, Any]]] = [{} for _ in points]
     finished_s = [0.0] * len(points)
-    for done, (i, row) in enumerate(runner.run(jobs), start=1):
-        runs[owner[i]][i] = row
-        finished_s[owner[i]] = time.perf_counter() - t0
-        if progress:
-            progress(names[owner[i]], done, len(jobs), row)
+    with contextlib.closing(runner.run(jobs)) as stream:  # Ctrl-C: the engine cancels the rest
+        for done, (i, row) in enumerate(stream, start=1):
+            runs[owner[i]][i] = row
+            finished_s[owner[i]] = time.perf_counter() - t0
+            if progress:
+                progress(names[owner[i]], done, len(jobs), row)
     result = SweepResult([], str(out), wall_time_s=time.perf_counter() - t0)
     for k, point in enumerate(points):
         ordered = [runs[k][i] for i in sorted(runs[k])]

@@ -117,11 +117,20 @@ def test_a_worker_that_dies_is_retried_once_then_an_error(tmp_path: Path) -> Non
 
 
 def slow_job(board: Path, job: SuiteJob) -> dict[str, Any]:
-    """Marks its start, sleeps (hall briefly, the others long), marks its end."""
-    (board / f"started-{job.name}").write_text("")
-    time.sleep(0.2 if job.name == "hall" else 6.0)
+    """Notes its process id, sleeps (hall briefly, the others far longer than the test waits),
+    notes its end."""
+    (board / f"started-{job.name}").write_text(str(os.getpid()))
+    time.sleep(0.2 if job.name == "hall" else 60.0)
     (board / f"finished-{job.name}").write_text("")
     return {"scenario": job.name, "seed": job.seed, "expect_met": True, "expect": {}}
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return True
 
 
 def test_interrupt_cancels_the_outstanding_runs(tmp_path: Path) -> None:
@@ -132,6 +141,10 @@ def test_interrupt_cancels_the_outstanding_runs(tmp_path: Path) -> None:
     engine = make_engine("ray", 2, job_fn=functools.partial(slow_job, tmp_path))
     with pytest.raises(KeyboardInterrupt):
         run_suite(files, tmp_path / "out", record=False, engine=engine, progress=interrupt)
-    time.sleep(7.0)  # longer than any sleeping job: one that still ran would have finished
-    finished = sorted(p.name for p in tmp_path.glob("finished-*"))
-    assert finished == ["finished-hall"]
+    sleeping = [int(p.read_text()) for p in tmp_path.glob("started-*") if p.name != "started-hall"]
+    assert sleeping  # a run was still going when the suite was interrupted
+    deadline = time.monotonic() + 20.0
+    while any(_alive(pid) for pid in sleeping) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert not any(_alive(pid) for pid in sleeping)  # their workers were stopped
+    assert sorted(p.name for p in tmp_path.glob("finished-*")) == ["finished-hall"]

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
-from collections.abc import Iterator, Sequence
+from collections.abc import Generator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -88,7 +88,7 @@ class FakeEngine:
     def start(self) -> None:
         pass
 
-    def run(self, jobs: Sequence[SuiteJob]) -> Iterator[tuple[int, dict[str, Any]]]:
+    def run(self, jobs: Sequence[SuiteJob]) -> Generator[tuple[int, dict[str, Any]], None, None]:
         self.jobs = list(jobs)
         for i in reversed(range(len(jobs))):
             job = jobs[i]
