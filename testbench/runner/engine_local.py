@@ -1,14 +1,23 @@
-"""The local suite engine: runs in this process (one worker) or in spawned worker processes."""
+"""The local suite engine: runs in this process (one worker) or in spawned worker processes.
+
+A worker process that dies breaks the whole process pool, so every run not finished by then
+fails with it. Those runs are run once more, each in a process of its own (still `workers` at
+a time): a run that dies again is an error row, the others complete; each row says it was
+retried.
+"""
 
 from __future__ import annotations
 
 import concurrent.futures as futures
 import multiprocessing
 from collections.abc import Generator, Sequence
+from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 from testbench.runner.engines import JobFn
 from testbench.runner.suite import SuiteJob, error_row
+
+RETRY_REASON = "worker died (a worker process of the pool exited)"
 
 
 class LocalEngine:
@@ -28,10 +37,8 @@ class LocalEngine:
             for i, job in enumerate(jobs):
                 yield i, self.job_fn(job)
             return
-        context = multiprocessing.get_context("spawn")
-        pool = futures.ProcessPoolExecutor(
-            max_workers=min(self.workers, len(jobs)), mp_context=context
-        )
+        lost: list[int] = []
+        pool = _pool(min(self.workers, len(jobs)))
         finished = False
         try:
             pending = {pool.submit(self.job_fn, job): i for i, job in enumerate(jobs)}
@@ -39,19 +46,59 @@ class LocalEngine:
                 i = pending[fut]
                 try:
                     row = fut.result()
-                except Exception as exc:  # the worker process itself died
-                    row = error_row(jobs[i], f"worker died: {exc}", str(exc))
+                except BrokenProcessPool:
+                    lost.append(i)
+                    continue
+                except Exception as exc:  # the job could not be sent or its row returned
+                    row = error_row(jobs[i], f"worker failed: {exc!r}", str(exc))
                 yield i, row
             finished = True
         finally:
             if not finished:
                 _stop_workers(pool)
             pool.shutdown(wait=True, cancel_futures=True)
+        if lost:
+            yield from self._one_process_each(jobs, sorted(lost))
+
+    def _one_process_each(
+        self, jobs: Sequence[SuiteJob], indices: list[int]
+    ) -> Generator[tuple[int, dict[str, Any]], None, None]:
+        """Run each job again in a pool of its own, so a death is that job's alone."""
+        queue = list(indices)
+        running: dict[futures.Future[dict[str, Any]], tuple[int, futures.ProcessPoolExecutor]] = {}
+        try:
+            while queue or running:
+                while queue and len(running) < self.workers:
+                    i = queue.pop(0)
+                    pool = _pool(1)
+                    running[pool.submit(self.job_fn, jobs[i])] = (i, pool)
+                done, _ = futures.wait(running, return_when=futures.FIRST_COMPLETED)
+                for fut in done:
+                    i, pool = running.pop(fut)
+                    try:
+                        row = fut.result()
+                    except Exception as exc:
+                        row = error_row(
+                            jobs[i], f"worker died: {type(exc).__name__} (after a retry)", str(exc)
+                        )
+                    pool.shutdown(wait=True)
+                    row["retried"] = RETRY_REASON
+                    yield i, row
+        finally:
+            for _, pool in running.values():
+                _stop_workers(pool)
+                pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _pool(workers: int) -> futures.ProcessPoolExecutor:
+    return futures.ProcessPoolExecutor(
+        max_workers=workers, mp_context=multiprocessing.get_context("spawn")
+    )
 
 
 def _stop_workers(pool: futures.ProcessPoolExecutor) -> None:
     """Interrupted (Ctrl-C) or abandoned: end the runs in progress too, not only the queued
     ones (the executor has no public way to stop a running call)."""
-    for process in list(getattr(pool, "_processes", {}).values()):
+    for process in list((getattr(pool, "_processes", None) or {}).values()):
         if process.is_alive():
             process.terminate()

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import functools
 import json
+import os
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -13,7 +15,17 @@ import pytest
 from testbench.cli import main
 from testbench.cli.commands.suite import _row_text
 from testbench.errors import BadInputError, ScenarioError
-from testbench.runner.suite import expand_paths, plan_jobs, summarise, verdict, write_junit
+from testbench.runner.engines import make_engine
+from testbench.runner.suite import (
+    SuiteJob,
+    expand_paths,
+    plan_jobs,
+    run_job,
+    run_suite,
+    summarise,
+    verdict,
+    write_junit,
+)
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
@@ -191,3 +203,38 @@ def test_suite_cli_two_workers(tmp_path: Path) -> None:
     assert summary["scenarios"] == 2 and summary["sr"] == 1.0
     assert len(ET.parse(tmp_path / "j.xml").getroot().findall("testcase")) == 2
     assert (tmp_path / "summary.md").read_text().count("| met |") == 2
+
+
+def dying_job(board: Path, job: SuiteJob) -> dict[str, object]:
+    """corridor's worker process dies on every attempt; hall's on its first attempt only."""
+    if job.name == "corridor":
+        os._exit(1)
+    marker = board / "hall-died-once"
+    if job.name == "hall" and not marker.exists():
+        marker.write_text("")
+        os._exit(1)
+    return run_job(job)
+
+
+def _suite_with_deaths(tmp_path: Path, names: list[str]) -> dict[str, dict[str, object]]:
+    files = [SCENARIOS / f"{name}.yaml" for name in names]
+    engine = make_engine("local", 2, job_fn=functools.partial(dying_job, tmp_path))
+    summary = run_suite(files, tmp_path / "out", overrides=["limits.time_s=3"], engine=engine)
+    return {str(r["scenario"]): r for r in summary.runs}
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(300)
+def test_local_worker_deaths_are_retried_once_each_in_its_own_process(tmp_path: Path) -> None:
+    # a worker that dies once: its run is run again and gives its result; the other completes
+    rows = _suite_with_deaths(tmp_path / "once", ["hall", "office"])
+    assert rows["hall"]["retried"] and not rows["hall"].get("error") and "ne" in rows["hall"]
+    assert not rows["office"].get("error") and "ne" in rows["office"]
+    # a worker that dies every time: an error row after one retry; the others complete
+    rows = _suite_with_deaths(tmp_path / "always", ["corridor", "office"])
+    assert rows["corridor"]["error"] and rows["corridor"]["retried"]
+    assert "after a retry" in str(rows["corridor"]["expect_failures"])
+    assert not rows["office"].get("error") and "ne" in rows["office"]
+    stored = json.loads((tmp_path / "always" / "out" / "summary.json").read_text())
+    assert [r["scenario"] for r in stored["errors"]] == ["corridor"]
+    assert "corridor" in {r["scenario"] for r in stored["retried"]}

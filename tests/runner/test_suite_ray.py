@@ -117,10 +117,14 @@ def test_a_worker_that_dies_is_retried_once_then_an_error(tmp_path: Path) -> Non
 
 
 def slow_job(board: Path, job: SuiteJob) -> dict[str, Any]:
-    """Notes its process id, sleeps (hall briefly, the others far longer than the test waits),
-    notes its end."""
+    """Notes its process id; hall ends as soon as another run has started, the others sleep far
+    longer than the test waits; notes its end."""
     (board / f"started-{job.name}").write_text(str(os.getpid()))
-    time.sleep(0.2 if job.name == "hall" else 60.0)
+    if job.name != "hall":
+        time.sleep(60.0)
+    deadline = time.monotonic() + 60.0  # hall ends once another run is under way
+    while len(list(board.glob("started-*"))) < 2 and time.monotonic() < deadline:
+        time.sleep(0.05)
     (board / f"finished-{job.name}").write_text("")
     return {"scenario": job.name, "seed": job.seed, "expect_met": True, "expect": {}}
 
