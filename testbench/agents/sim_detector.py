@@ -25,6 +25,20 @@ from testbench.sim.simulation import Simulation
 from testbench.world.assets import default_catalogue
 
 
+def _remembered(label_filter: Callable[[str, str], bool]) -> Callable[[str, str], bool]:
+    """The filter with its answers kept: every frame asks the same few (prompt, class) pairs,
+    and a label matcher's answer for a pair does not change."""
+    answers: dict[tuple[str, str], bool] = {}
+
+    def matches(prompt: str, label: str) -> bool:
+        key = (prompt, label)
+        if key not in answers:
+            answers[key] = label_filter(prompt, label)
+        return answers[key]
+
+    return matches
+
+
 def noise_at(faults: FaultSchedule, t_s: float) -> DetectorNoise:
     """The detector noise of the faults active at simulated time t_s."""
     fps = faults.active("detector_false_positive", t_s)
@@ -63,6 +77,8 @@ def build_model(sim: Simulation, matcher: LabelMatcher) -> DetectorModel:
 class FaultedSegmentationDetector:
     """Detector port: the scenario's detector model with the fault schedule on top."""
 
+    uses_color = False  # it reads the segmentation mask: the camera may skip the colour image
+
     def __init__(
         self,
         sim: Simulation,
@@ -74,7 +90,7 @@ class FaultedSegmentationDetector:
         self._faults = sim.faults
         self._filter = label_filter
         self._inner = SegmentationDetector(
-            labels, sim.faults.rng("detector"), label_filter=label_filter
+            labels, sim.faults.rng("detector"), label_filter=_remembered(label_filter)
         )
         params = sim.sensors.detector
         self.model: DetectorModel | None = None

@@ -191,6 +191,14 @@ class Simulation(ClosesOnExit):
         if self._gui:
             p.configureDebugVisualizer(p.COV_ENABLE_RENDERING, 1, physicsClientId=cid)
         self._closed = False
+        self._pass_unrendered_frames = False
+
+    def stop_rendering(self) -> None:
+        """Render no more frames (nothing reads them). Each frame time still does what a frame
+        does besides the picture (SimCamera.pass_frame: the wheels turn, whose collision shapes
+        take part in contacts; the camera's random draws), so nothing else changes."""
+        self.camera_enabled = False
+        self._pass_unrendered_frames = True
 
     # -- time -----------------------------------------------------------------------------
     def now_s(self) -> float:
@@ -222,12 +230,15 @@ class Simulation(ClosesOnExit):
         self.base.after_step(now)
         self.pose_sensor.update(self.base.pose, self.base.twist, now)
         self._record_pose(now)
-        if self.camera_enabled and self._step % self.camera_period_steps == 0:
-            frame = self.camera.render(now)
-            if frame is not None:
-                self._captured(frame, now)
-            elif not self._timed:
-                self._frame, self._frame_fresh = None, False
+        if self._step % self.camera_period_steps == 0:
+            if self.camera_enabled:
+                frame = self.camera.render(now)
+                if frame is not None:
+                    self._captured(frame, now)
+                elif not self._timed:
+                    self._frame, self._frame_fresh = None, False
+            elif self._pass_unrendered_frames:
+                self.camera.pass_frame(now)
         if self._in_flight:
             self._deliver(now)
 

@@ -1,4 +1,4 @@
-"""`testbench suite`: run every scenario (x seeds) in worker processes, with JUnit output."""
+"""`testbench suite`: run every scenario (x seeds) in worker processes or on Ray, with JUnit."""
 
 from __future__ import annotations
 
@@ -7,10 +7,10 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from testbench.cli.options import add_set_option
+from testbench.cli.options import add_engine_options, add_set_option
 
 NAME = "suite"
-HELP = "run a library of scenarios in worker processes; summary.json, summary.md, JUnit"
+HELP = "run a library of scenarios in worker processes or on Ray; summary.json, summary.md, JUnit"
 ORDER = 20
 
 
@@ -22,6 +22,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--junit", metavar="FILE", help="write a JUnit XML report")
     add_set_option(parser, "override a key in every scenario, e.g. agent.ablation=no_backtracking")
     parser.add_argument("--no-record", action="store_true", help="do not write run.mcap files")
+    add_engine_options(parser)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -61,6 +62,9 @@ def run(args: argparse.Namespace) -> int:
             overrides=args.overrides,
             record=not args.no_record,
             progress=progress,
+            engine=args.engine,
+            address=args.address,
+            shared_out=args.shared_out,
         )
     print(Path(summary.out_dir, "summary.md").read_text())
     print(summary.headline())
@@ -72,4 +76,5 @@ def _row_text(row: dict[str, Any]) -> str:
     from testbench.runner.suite import verdict
 
     reached = "reached the goal" if row.get("success") else "did not reach the goal"
-    return f"{row.get('scenario')} seed {row.get('seed')}: {verdict(row)} ({reached})"
+    retried = f", retried after {row['retried']}" if row.get("retried") else ""
+    return f"{row.get('scenario')} seed {row.get('seed')}: {verdict(row)} ({reached}{retried})"
