@@ -79,7 +79,7 @@ class AgentConfig:
     replan_period_s: float = 1.0
     stuck_timeout_s: float = 6.0
     sensor_timeout_s: float = 10.0
-    # Agent behaviour (project choices, gcvln/agent.py). A drive that ends on the reachable
+    # Agent behaviour (project choices, gcvln/agent/). A drive that ends on the reachable
     # point nearest a blocked waypoint counts as arrived within this distance of it:
     waypoint_accept_m: float = 1.0
     # P1's reachable domain and frontiers keep this clearance beyond the footprint radius:
@@ -90,7 +90,7 @@ class AgentConfig:
     reach_travel_factor: float = 1.5
     # No new 360-degree scan within this distance of an earlier scan position:
     scan_skip_m: float = 1.0
-    # P1's objective as solve_waypoint/solve_node shape it (gcvln/solver/shaping.py; feasible
+    # P1's objective as solve_waypoint shapes it (gcvln/solver/shaping.py; feasible
     # sets unchanged; the agent and `testbench plan` alike). False = the paper's plain objective.
     objective_shaping: bool = True
     # Weight of the waypoint edge's angle term when objects constrain the waypoint (1 = paper),

@@ -7,7 +7,6 @@ from collections.abc import Callable, Sequence
 from gcvln.config import Ablation, AgentConfig
 from gcvln.errors import ConfigError
 from gcvln.graph.library import XY, BoundConstraint
-from gcvln.solver.node import NodeSolve, direction_frontiers, solve_node
 from gcvln.solver.objects import LabelMatch, ObjectCandidate, ObjectSolution, solve_object
 from gcvln.solver.open_space import ClearanceField, OpenSpaceTerm
 from gcvln.solver.problem import Reachable, WaypointProblem, WaypointSolution, WaypointSolver
@@ -67,7 +66,6 @@ __all__ = [
     "SOLVERS",
     "ClearanceField",
     "LabelMatch",
-    "NodeSolve",
     "ObjectCandidate",
     "ObjectSolution",
     "OpenSpaceTerm",
@@ -78,10 +76,8 @@ __all__ = [
     "WaypointProblem",
     "WaypointSolution",
     "WaypointSolver",
-    "direction_frontiers",
     "make_waypoint_solver",
     "shape_objective",
-    "solve_node",
     "solve_object",
     "solve_waypoint",
     "waypoint_problem",

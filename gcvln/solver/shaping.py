@@ -13,8 +13,8 @@ P1 maximises the sum of every term. Two terms of the library behave badly in tha
   open space, `final_open_space_per_m` per metre of clearance up to `open_space_cap_m`: the
   stop in front of a bookshelf rather than wedged beside it (gcvln.solver.open_space).
 Both are terms of the graph library's Term protocol (map frame, metres). Every P1 solved through
-`solve_waypoint` or `solve_node` is shaped so (the agent and `testbench plan` alike); the config
-switch `objective_shaping = False` solves the paper's plain objective.
+`solve_waypoint` is shaped so (the node solver's, for the agent and `testbench plan` alike); the
+config switch `objective_shaping = False` solves the paper's plain objective.
 """
 
 from __future__ import annotations

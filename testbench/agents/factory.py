@@ -79,8 +79,7 @@ def perceiving_agent(
     (config.budget_fraction of the scenario's limits) and the detector's closed vocabulary
     `known_labels` (None for an open-vocabulary detector). `where` prefixes error messages
     ("on the robot"). BadInputError (exit 2) when the agent cannot be built."""
-    from gcvln.agent import Budget, GcvlnAgent
-    from gcvln.baselines import LandmarkAgent
+    from gcvln.agent import Budget, GcvlnAgent, LandmarkAgent
     from gcvln.errors import GcvlnError
     from gcvln.perception import make_label_matcher
 

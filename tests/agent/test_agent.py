@@ -7,8 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from gcvln.agent import Budget, GcvlnAgent
-from gcvln.baselines import LandmarkAgent
+from gcvln.agent import Budget, GcvlnAgent, LandmarkAgent
 from gcvln.config import AgentConfig
 from gcvln.errors import InstructionError, PerceptionError
 from gcvln.mapping.synthetic import Box
@@ -154,7 +153,7 @@ def test_a_failing_detector_frame_loses_its_detections_not_the_run(
     detector = _FlakyDetector(LABELS)
     agent = GcvlnAgent("Stop next to the sofa.", ROBOT, detector, AgentConfig(),
                        budget=Budget(200.0, 60.0))  # fmt: skip
-    with caplog.at_level("WARNING", logger="gcvln.agent_perception"):
+    with caplog.at_level("WARNING", logger="gcvln.agent.perception"):
         run(agent, world, max_steps=300)
     assert detector.calls >= 4
     assert agent.perception.map.frames_integrated == detector.calls

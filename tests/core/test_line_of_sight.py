@@ -10,10 +10,9 @@ from gcvln.config import AgentConfig
 from gcvln.geometry.grid import GridFrame
 from gcvln.geometry.outline import Outline
 from gcvln.graph import build_graph_constraint
-from gcvln.solver import ClearanceField, ObjectCandidate, solve_node, solve_object
+from gcvln.solver import ClearanceField, ObjectCandidate, solve_object
 from gcvln.solver.line_of_sight import SightTerm, add_line_of_sight
-from gcvln.solver.raster import RasterSolver
-from tests.core.helpers import graph, stage
+from tests.core.helpers import GridView, graph, node_solver, stage
 
 # A 6 m x 6 m map (origin -3, -3) with a wall along x = 0 from y = -3 to y = 1.5; above it the
 # two sides connect.
@@ -55,16 +54,17 @@ def test_near_waypoint_stays_on_the_objects_side_of_a_wall() -> None:
     k = build_graph_constraint(graph(stage("unknown", ("stairs", "near"))), cfg)
     field = _wall_field()
     coords = {"w0": (1.5, -1.0), "o1.1": STAIRS.centre}
-
-    def reachable(points: np.ndarray) -> np.ndarray:
-        return np.asarray(field(points) > 0.3)
+    occupied = np.zeros(FRAME.shape, dtype=bool)
+    occupied[:90, 59:61] = True  # the wall of _wall_field
+    view = GridView(FRAME, occupied)
 
     def solve(los: bool) -> tuple[float, float]:
         c = AgentConfig(object_line_of_sight=los)
-        got = solve_node(k, "w1", coords, 0.0, coords["w0"], c, RasterSolver(), reachable,
-                         outlines={"o1.1": STAIRS}, obstacles=field)  # fmt: skip
-        assert got.solutions
-        return got.solutions[0].xy
+        solver = node_solver(k, c, view, radius_m=0.2)
+        bound = solver.bind_waypoint("w1", coords, {"o1.1": STAIRS})
+        got = solver.p1(bound, coords["w0"], 2, False, coords["w0"])
+        assert got
+        return got[0].xy
 
     assert solve(False)[0] > 0.0  # through the wall
     x, y = solve(True)

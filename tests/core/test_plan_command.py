@@ -78,11 +78,12 @@ def test_a_node_nothing_looks_like_is_relaxed_not_fatal(
     graph.write_text(
         json.dumps(
             {
-                "stage 1": {
+                "stage 1": {"waypoint position": "front"},
+                "stage 2": {
                     "waypoint position": "front",
                     "connected nodes": [{"node": "door", "object position": "through"}],
                 },
-                "stage 2": {
+                "stage 3": {
                     "waypoint position": "left",
                     "connected nodes": [{"node": "globe", "object position": "near"}],
                 },
@@ -90,16 +91,43 @@ def test_a_node_nothing_looks_like_is_relaxed_not_fatal(
         )
     )
     status, data = _plan(capsys, str(HALL), "--graph", str(graph), "--out", str(tmp_path))
-    assert data["unseen"] == ["o2.1"]
-    assert data["order"] == ["w0", "o1.1", "w1", "o2.1", "w2"]
+    assert data["unseen"] == ["o3.1"]
+    assert data["order"] == ["w0", "w1", "o2.1", "w2", "o3.1", "w3"]
     assert data["tree"]["result"]["reason"] == "reached_goal"
-    # The door (x = 12) is beyond r_max from the start: the tree explores ahead first, then
-    # goes through it.
+    # Down the hall, through the door at x = 12, then left in the lounge: the globe, relaxed to
+    # type 4, constrains nothing.
+    assert len(data["waypoints"]) == 4  # start, w1, w2, w3
+    assert data["waypoints"][1][0] < 12.0 < data["waypoints"][2][0]
+    assert data["waypoints"][3][1] > data["waypoints"][2][1]
+    assert status in (0, 1)
+
+
+@pytest.mark.skipif(not HALL.exists(), reason="scenario library not present")
+def test_a_door_beyond_r_max_is_explored_toward_but_not_passed_from_the_start(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The door (x = 12) is 11 m from the start, beyond r_max: the tree explores ahead and finds
+    it, but "through the door" places w1 within r_max of its stage's start (the agent's rule,
+    which the plan shares), so there is no w1 and the search ends exhausted."""
+    graph = tmp_path / "g.json"
+    graph.write_text(
+        json.dumps(
+            {
+                "stage 1": {
+                    "waypoint position": "front",
+                    "connected nodes": [{"node": "door", "object position": "through"}],
+                }
+            }
+        )
+    )
+    status, data = _plan(capsys, str(HALL), "--graph", str(graph), "--out", str(tmp_path))
     kinds = [e["kind"] for e in data["tree"]["events"]]
     assert "explore" in kinds and kinds.index("explore") < kinds.index("advance")
-    assert len(data["waypoints"]) == 4  # start, frontier, w1, w2
-    assert 1.0 < data["waypoints"][1][0] < 12.0 < data["waypoints"][2][0]
-    assert status in (0, 1)
+    doors = [n for n in data["tree"]["nodes"] if n["node"] == "o1.1" and n["kind"] == "solution"]
+    assert doors and all(n["xy"] == [12.0, 2.0] for n in doors)
+    assert not [n for n in data["tree"]["nodes"] if n["node"] == "w1"]
+    assert data["tree"]["result"]["reason"] == "exhausted"
+    assert status == 1
 
 
 @pytest.mark.slow

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from gcvln.baselines import LandmarkAgent
+from gcvln.agent import LandmarkAgent
 from gcvln.config import AgentConfig
 from gcvln.types import Twist
 from testbench.errors import BadInputError, DriverError, MissingDependencyError

@@ -11,7 +11,7 @@ import time
 from collections.abc import Sequence
 from typing import Any
 
-from gcvln.agent_views import ObjectView, occupancy_values
+from gcvln.agent.views import ObjectView, occupancy_values
 from gcvln.config import AgentConfig
 from gcvln.errors import PerceptionError
 from gcvln.geometry.grid import GridFrame

@@ -14,6 +14,7 @@ import cv2
 import numpy as np
 
 from gcvln.graph.library import BoundConstraint
+from gcvln.tree import BranchKind, NavigationTree
 from gcvln.types import FloatArray
 
 OCCUPIED, FREE, UNKNOWN = 100, 0, -1
@@ -65,6 +66,23 @@ class ObjectView:
     confidence: float
     sightings: int
     yaw_rad: float = 0.0
+
+
+def plan_view(tree: NavigationTree, regions: Sequence[RegionView]) -> PlanView:
+    """The tree's drivable branches in creation order, its backtracks, and `regions`."""
+    nodes = [n for n in tree.nodes if n.is_waypoint or n.kind is BranchKind.EXPLORATION]
+    waypoints = tuple(
+        WaypointView(i, n.xy, n.node, n.level, tree.status(n).value, n.kind.value)
+        for i, n in enumerate(nodes)
+    )
+    by_id = {n.id: n for n in tree.nodes}
+    backtracks = []
+    for ev in tree.events:
+        if ev.kind == "backtrack":
+            src = by_id[int(ev.detail["from_id"])]
+            to = ev.detail.get("xy", list(by_id[int(ev.tree_id or 0)].xy))
+            backtracks.append(BacktrackView(tree.drive_point(src), (to[0], to[1]), ev.level))
+    return PlanView(waypoints, tuple(backtracks), tuple(regions))
 
 
 def occupancy_values(occupied: np.ndarray, free: np.ndarray) -> np.ndarray:

@@ -14,11 +14,12 @@ import logging
 import math
 from typing import Any
 
-from gcvln.agent import Budget
-from gcvln.agent_explore import frontier_points, reachable_domain
-from gcvln.agent_perception import Perception
-from gcvln.agent_scan import ScanBehaviour
-from gcvln.agent_views import ObjectView
+from gcvln.agent.budget import Budget, Odometer
+from gcvln.agent.events import EventLog
+from gcvln.agent.explore import frontier_points, reachable_domain
+from gcvln.agent.perception import Perception
+from gcvln.agent.scan import ScanBehaviour
+from gcvln.agent.views import ObjectView
 from gcvln.config import AgentConfig
 from gcvln.errors import InstructionError
 from gcvln.instruction.base import Decomposer
@@ -74,14 +75,12 @@ class LandmarkAgent:
         self._goal_is_object = False
         self._explorations = 0
         self._scans: list[tuple[float, float]] = []
-        self._events: list[dict[str, Any]] = []
-        self._now_s = 0.0
-        self._last: Pose2D | None = None
-        self.driven_m = 0.0
+        self.events = EventLog()
+        self.odometer = Odometer()
         self._reason = "stopped"
 
     def step(self, observation: Observation) -> Twist | Stop:
-        self._now_s = t = observation.stamp_s
+        self.events.now_s = t = observation.stamp_s
         frame_stamp = None
         if observation.frame is not None:
             self.perception.integrate(observation.frame)
@@ -91,13 +90,7 @@ class LandmarkAgent:
         if observation.pose is None:
             return Twist()
         pose = observation.pose.pose
-        if self._last is not None:
-            self.driven_m += pose.distance_to(self._last)
-        self._last = pose
-        b = self.budget
-        if (b.time_s is not None and t >= b.time_s) or (
-            b.distance_m is not None and self.driven_m >= b.distance_m
-        ):
+        if self.budget.spent(t, self.odometer.update(pose)):
             return self._stop("search_bound", "budget spent")
         if not self._started:
             self._started = True
@@ -118,7 +111,7 @@ class LandmarkAgent:
         if self._goal_is_object:
             return self._stop("stopped", f"as near the {self.target} as reachable")
         if nav.status is NavStatus.FAILED:
-            self._emit("drive_failed", "exploration failed")
+            self.events.emit("drive_failed", "exploration failed", level="warning")
         self._scan(pose, t)
         return self.nav.follower.brake(t)
 
@@ -137,7 +130,7 @@ class LandmarkAgent:
             best = min(seen, key=lambda i: math.dist(i.footprint_centre_xy, (pose.x, pose.y)))
             goal = (float(best.footprint_centre_xy[0]), float(best.footprint_centre_xy[1]))
             self._goal_is_object = True
-            self._emit("target", f"{self.target} at ({goal[0]:.2f}, {goal[1]:.2f})", xy=goal)
+            self.events.emit("target", f"{self.target} at ({goal[0]:.2f}, {goal[1]:.2f})", xy=goal)
             self.nav.set_goal(goal)
             self.mode = _Mode.DRIVE
             return self.nav.follower.brake(t)
@@ -155,7 +148,7 @@ class LandmarkAgent:
         if not frontiers:
             return self._stop("search_bound", f"no {self.target} and nothing left to explore")
         self._explorations += 1
-        self._emit("explore", f"frontier at {frontiers[0].xy}", xy=frontiers[0].xy)
+        self.events.emit("explore", f"frontier at {frontiers[0].xy}", xy=frontiers[0].xy)
         self.nav.set_goal(frontiers[0].xy)
         self.mode = _Mode.DRIVE
         return self.nav.follower.brake(t)
@@ -163,20 +156,15 @@ class LandmarkAgent:
     def _stop(self, reason: str, message: str) -> Stop:
         self.mode = _Mode.STOPPED
         self._reason = reason
-        self._emit("stop", message, reason=reason)
+        self.events.emit("stop", message, reason=reason)
         return Stop(reason)
-
-    def _emit(self, kind: str, message: str, **fields: Any) -> None:
-        self._events.append(
-            {"t_s": self._now_s, "kind": kind, "message": message, "fields": fields}
-        )
 
     def status(self) -> str:
         return f"{self.mode.value} for {self.target}"
 
     def drain_events(self) -> list[dict[str, Any]]:
-        out, self._events = self._events, []
-        return out
+        """Events since the last call: {t_s, kind, message, fields, level}."""
+        return self.events.drain()
 
     def map_view(self) -> Any:
         return self.perception.map_view()

@@ -3,21 +3,28 @@
 Odom frame, metres. The reachable domain (method.md section 5) is every free or unknown cell that
 is not inside an obstacle inflated by the robot's footprint and is 8-connected to the robot's
 cell. Frontiers are reachable free cells next to unknown space; their clusters give the points an
-agent explores toward when an object is not seen yet.
+agent explores toward when an object is not seen yet. A fully known map has no frontier:
+`direction_frontiers` proposes points along the stage's direction there.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 from scipy import ndimage
 
+from gcvln.config import AgentConfig
 from gcvln.geometry.grid import GridFrame
+from gcvln.graph.constraint_graph import GraphConstraint
+from gcvln.graph.library import Constraint, ConstraintType, EdgeRole
 from gcvln.mapping.occupancy import OccupancyGrid
 from gcvln.planning.fmm import arrival_field, nearest_cell, reachable_component
+from gcvln.solver.problem import Reachable, WaypointProblem
+from gcvln.solver.raster import RasterSolver
 from gcvln.types import FloatArray
 
 BoolArray = npt.NDArray[np.bool_]
@@ -163,3 +170,36 @@ def frontier_points(
         out.append(Frontier((px, py), count, score))
     out.sort(key=lambda f: (-f.score, f.xy))
     return out[:limit]
+
+
+def direction_frontiers(
+    k: GraphConstraint,
+    stage: int,
+    coords: Mapping[str, tuple[float, float]],
+    start_yaw_rad: float,
+    robot_xy: tuple[float, float],
+    config: AgentConfig,
+    reachable: Reachable | None = None,
+    rng_seed: int | None = None,
+) -> list[tuple[float, float]]:
+    """Up to config.exploration_branches reachable points toward the stage's direction (any
+    direction when unknown), farther than L from the robot: P1 of a type 1 (or 4) constraint
+    centred on the robot."""
+    direction = k.stage_direction_rad(stage, coords, start_yaw_rad)
+    spec = Constraint(
+        ConstraintType.ANY if direction is None else ConstraintType.ANGLE,
+        "frontier",
+        ("robot",),
+        stage,
+        EdgeRole.WAYPOINT,
+        heading_offset_deg=None if direction is None else 0.0,
+        angle_tolerance_deg=config.angle_tolerance_deg,
+    )
+    bound = spec.bind({"robot": robot_xy}, direction or 0.0)
+    problem = WaypointProblem.from_config((bound,), robot_xy, config, reachable, rng_seed)
+    far = [
+        s.xy
+        for s in RasterSolver(config.solver_coarse_factor).solve(problem)
+        if math.dist(s.xy, robot_xy) > config.exclusion_radius_m
+    ]
+    return far[: config.exploration_branches]

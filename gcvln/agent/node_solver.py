@@ -1,0 +1,353 @@
+"""One way from a node of the graph constraint K to its solutions, for the agent and the plan.
+
+`NodeSolver` solves whichever node the navigation tree asks for on a `MapView`: it binds the
+node's constraints from the tree's path (with line of sight and a room's bounds), solves P1 for
+a waypoint over the reachable domain, picks an object's or a room's candidates from the map,
+proposes frontiers to explore toward, and relaxes to type 4 what the map can never locate.
+The GC-VLN agent uses it on its own map, `testbench plan` on a scenario's fully known map, so
+the plan shows what the agent would solve there. Map frame, metres; headings in radians.
+
+Project choices (method.md leaves them open), each logged as an event when it applies:
+- A room node the prior of `gcvln.agent.rooms` does not know, or a node no label of the
+  detector's closed vocabulary (when it has one) can name, is relaxed: its constraints become
+  type 4 and its "solution" is the stage's start. A known room is solved as the centre of its
+  marker objects; if the stage starts inside that room it is relaxed the same way ("walk
+  across the kitchen") and, with config room_inside_bounds, the stage's waypoint stays inside
+  the room's extent.
+- A waypoint whose constraints carry no term at all (type 4 only: unknown direction and no
+  constraining object) stays at its parent: P1's objective is flat there, so no point is
+  better than standing still and letting the next stage's constraints act.
+- P1's range is measured from the stage's start (the waypoint's parent), over the domain the
+  robot reaches from where it stands; an object's search range from where the tree's branch
+  puts the robot (tree.drive_point(): after exploring toward an object beyond r_max of the
+  stage's start it is in range; its constraints stay bound to the stage's start). So a
+  waypoint is never placed beyond r_max of its stage's start, even next to an object found by
+  exploring.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+from gcvln.agent.events import EventLog
+from gcvln.agent.explore import (
+    ReachableDomain,
+    direction_frontiers,
+    frontier_points,
+    reachable_domain,
+)
+from gcvln.agent.map_view import MapView
+from gcvln.agent.rooms import room_key, room_markers
+from gcvln.config import AgentConfig
+from gcvln.geometry.outline import Outline
+from gcvln.graph import ConstraintType, GraphConstraint, NodeKind, waypoint_name
+from gcvln.graph.library import XY, BoundConstraint, Constraint, EdgeRole
+from gcvln.graph.terms import InsideBoxTerm
+from gcvln.ports import LabelMatcher
+from gcvln.solver import ClearanceField, ObjectCandidate, make_waypoint_solver, solve_object
+from gcvln.solver import solve_waypoint as solve_p1
+from gcvln.solver.line_of_sight import add_line_of_sight
+from gcvln.solver.objects import ObjectSolution
+from gcvln.solver.problem import WaypointSolution
+from gcvln.tree import NavigationTree
+
+log = logging.getLogger(__name__)
+
+Solution = WaypointSolution | ObjectSolution | XY
+
+
+class Outcome:
+    """How a node was solved (NodeSolve.outcome)."""
+
+    SOLVED = "solved"  # P1 or the object search ran
+    STAYS = "stays"  # a waypoint with no constraint term stays at its parent
+    RELAXED = "relaxed"  # a node the map cannot locate stands at the stage's start
+    INSIDE_ROOM = "inside_room"  # the stage starts inside the room it names: relaxed now
+
+
+@dataclass(frozen=True)
+class NodeSolve:
+    """One solve: the bound constraints, the solutions best first (an (x, y) for a node that
+    stands at its parent), frontier points to explore toward, and where it was solved from:
+    `origin_xy` the node's parent (the stage's start), `robot_xy` where the robot stood."""
+
+    node: str
+    outcome: str
+    constraints: tuple[BoundConstraint, ...]
+    solutions: tuple[Solution, ...]
+    frontiers: tuple[XY, ...]
+    origin_xy: XY
+    robot_xy: XY
+
+
+def unlocatable_nodes(
+    k: GraphConstraint, matcher: LabelMatcher, known_labels: Sequence[str] | None
+) -> dict[str, str]:
+    """Object and room nodes no map can ever locate, with why: a room the marker prior does not
+    know, or one whose markers (an object whose name) no label of the closed vocabulary
+    `known_labels` names (None: an open vocabulary, anything can be seen)."""
+    out: dict[str, str] = {}
+    for node in k.nodes:
+        ref = node.ref
+        if node.kind is not NodeKind.OBJECT or ref is None:
+            continue
+        if ref.room:
+            markers = room_markers(ref.name)
+            if not markers:
+                out[node.name] = f"room '{ref.name}' has no object prior: type 4"
+            elif known_labels is not None and not any(
+                matcher.matches(m, label) for m in markers for label in known_labels
+            ):
+                out[node.name] = f"no detector label names a marker of '{ref.name}': type 4"
+        elif known_labels is not None and not any(
+            matcher.matches(ref.name, label) for label in known_labels
+        ):
+            out[node.name] = f"no detector label names '{ref.name}': type 4"
+    return out
+
+
+def detector_prompts(k: GraphConstraint, unlocatable: Mapping[str, str]) -> list[str]:
+    """The labels to prompt a detector with: every object K names and every room's markers,
+    but for the objects no label can name."""
+    prompts: list[str] = []
+    for node in k.nodes:
+        ref = node.ref
+        if node.kind is not NodeKind.OBJECT or ref is None:
+            continue
+        if ref.room:
+            prompts.extend(room_markers(ref.name))
+        elif node.name not in unlocatable:
+            prompts.append(ref.name)
+    return prompts
+
+
+class NodeSolver:
+    """Solves the nodes of K on a map view. See the module docstring for the rules.
+
+    k: the graph constraint (relaxations replace it); footprint_radius_m: the robot's, for the
+    reachable domain; events: where relaxations are reported; unlocatable: nodes to relax at
+    once (unlocatable_nodes); start_yaw_rad: the robot's heading at the start (set it before
+    the first solve), which "forward" refers to.
+    """
+
+    def __init__(
+        self,
+        k: GraphConstraint,
+        config: AgentConfig,
+        matcher: LabelMatcher,
+        view: MapView,
+        footprint_radius_m: float,
+        events: EventLog,
+        unlocatable: Mapping[str, str] | None = None,
+        start_yaw_rad: float = 0.0,
+    ) -> None:
+        self.k = k
+        self.config = config
+        self.matcher = matcher
+        self.view = view
+        self.footprint_radius_m = footprint_radius_m
+        self.events = events
+        self.start_yaw_rad = start_yaw_rad
+        self.relaxed: dict[str, str] = {}
+        self.room_bounds: dict[int, tuple[float, float, float, float]] = {}  # stage -> box
+        self.solver = make_waypoint_solver(config)
+        self._obstacle_cache: tuple[int, ClearanceField] | None = None  # (map version, field)
+        for name, why in (unlocatable or {}).items():
+            self.relax(name, why)
+
+    # -- one node ------------------------------------------------------------------------------
+    def solve(
+        self, name: str, tree: NavigationTree, robot_xy: XY, explored_xy: Sequence[XY] = ()
+    ) -> NodeSolve:
+        """Solve node `name` from the current branch of `tree`; the robot stands at robot_xy.
+        explored_xy: places already scanned (frontiers near them are skipped)."""
+        node = self.k.node(name)
+        coords = tree.path_coords()
+        level = tree.level_to_solve
+        if node.kind is NodeKind.WAYPOINT:
+            return self._waypoint(name, level, len(tree.order), coords, tree, robot_xy)
+        return self._object(name, level, coords, tree.drive_point(), robot_xy, explored_xy)
+
+    def _waypoint(
+        self,
+        name: str,
+        level: int,
+        levels: int,
+        coords: dict[str, XY],
+        tree: NavigationTree,
+        robot_xy: XY,
+    ) -> NodeSolve:
+        stage = self.k.node(name).stage
+        origin = coords[waypoint_name(stage - 1)]
+        constraints = self.bind_waypoint(name, coords, tree.path_outlines())
+        if not any(c.terms for c in constraints):
+            return NodeSolve(name, Outcome.STAYS, constraints, (origin,), (), origin, robot_xy)
+        sols = self.p1(constraints, origin, level, level == levels - 1, robot_xy)
+        return NodeSolve(name, Outcome.SOLVED, constraints, tuple(sols), (), origin, robot_xy)
+
+    def _object(
+        self,
+        name: str,
+        level: int,
+        coords: dict[str, XY],
+        search_xy: XY,
+        robot_xy: XY,
+        explored_xy: Sequence[XY],
+    ) -> NodeSolve:
+        node = self.k.node(name)
+        ref = node.ref
+        assert ref is not None, f"object node {name} has no reference"
+        origin = coords[self.k.parents(name)[0]]
+        if name in self.relaxed:
+            return NodeSolve(name, Outcome.RELAXED, (), (origin,), (), origin, robot_xy)
+        constraints = self.k.bind(name, coords, self.start_yaw_rad)
+        direction = self.k.stage_direction_rad(node.stage, coords, self.start_yaw_rad)
+        candidates: list[ObjectCandidate] = []
+        if ref.room:
+            extent = self.view.room_extent(ref.name)
+            if extent is not None:
+                if extent.contains(origin):
+                    self.relax(name, f"the stage starts inside the {ref.name}: type 4")
+                    if self.config.room_inside_bounds:
+                        self.room_bounds[node.stage] = extent.box
+                    return NodeSolve(
+                        name, Outcome.INSIDE_ROOM, constraints, (origin,), (), origin, robot_xy
+                    )
+                candidates = [
+                    ObjectCandidate(
+                        extent.centre_xy, ref.name, 1.0, 2, f"room:{room_key(ref.name)}",
+                        Outline.from_box(*extent.box),
+                    )
+                ]  # fmt: skip
+        else:
+            candidates = self.view.object_candidates()
+        travel = self.k.reference_heading_rad(node.stage, coords, self.start_yaw_rad)
+        sols = solve_object(
+            ref.name, constraints, candidates, search_xy, self.config, direction, ref.ordinal,
+            self.matcher, travel_rad=travel,
+            count_from_xy=self.k.reference_segment_start(node.stage, coords),
+            sight=self.obstacle_field() if self.config.object_line_of_sight else None,
+        )  # fmt: skip
+        frontiers = self.frontiers(
+            node.stage, level, coords, origin, robot_xy, explored_xy, found=bool(sols)
+        )
+        return NodeSolve(
+            name, Outcome.SOLVED, constraints, tuple(sols), tuple(frontiers), origin, robot_xy
+        )
+
+    # -- the parts, for the agent's re-solves ---------------------------------------------------
+    def bind_waypoint(
+        self, name: str, coords: Mapping[str, XY], outlines: Mapping[str, Outline]
+    ) -> tuple[BoundConstraint, ...]:
+        """K's constraints on waypoint `name`, with line of sight to the objects that place it
+        (config.object_line_of_sight) and the room bound of a stage that starts inside the
+        room it names (config.room_inside_bounds)."""
+        stage = self.k.node(name).stage
+        constraints = self.k.bind(name, coords, self.start_yaw_rad, outlines)
+        if self.config.object_line_of_sight:
+            constraints = add_line_of_sight(
+                self.k, constraints, dict(coords), self.obstacle_field(), outlines,
+                self.config.line_of_sight_skip_m,
+            )  # fmt: skip
+        box = self.room_bounds.get(stage)
+        if box is None:
+            return constraints
+        stay = Constraint(ConstraintType.ANY, name, (waypoint_name(stage - 1),), stage,
+                          EdgeRole.WAYPOINT)  # fmt: skip
+        return (*constraints, BoundConstraint(stay, (InsideBoxTerm(box),)))
+
+    def p1(
+        self,
+        constraints: tuple[BoundConstraint, ...],
+        origin_xy: XY,
+        level: int,
+        last: bool,
+        robot_xy: XY,
+    ) -> list[WaypointSolution]:
+        """P1 from origin_xy (the stage's start) over the domain reached from robot_xy; the
+        last waypoint (`last`) counts open space. Seeded by the tree level."""
+        return solve_p1(
+            constraints, origin_xy, self.config, self.domain(robot_xy, origin_xy), self.solver,
+            self.config.seed + level, self._clearance(last),
+        )  # fmt: skip
+
+    def frontiers(
+        self,
+        stage: int,
+        level: int,
+        coords: Mapping[str, XY],
+        origin_xy: XY,
+        robot_xy: XY,
+        explored_xy: Sequence[XY],
+        found: bool,
+    ) -> list[XY]:
+        """Points to explore toward for an object of `stage` (solved at tree `level`): frontier
+        clusters within r_max of the stage's start, led by the stage's direction (else the
+        direction of travel); on a fully known map, which has no frontier, points along the
+        stage's direction from the robot when nothing was `found`."""
+        cfg = self.config
+        yaw = self.start_yaw_rad
+        if self.view.fully_known:
+            if found:
+                return []
+            return direction_frontiers(
+                self.k, stage, coords, yaw, robot_xy, cfg, self.domain(robot_xy, origin_xy),
+                cfg.seed + level,
+            )  # fmt: skip
+        found_points = frontier_points(
+            self.view.grid, self.domain(robot_xy, origin_xy), origin_xy, cfg.r_max_m,
+            self.k.stage_direction_rad(stage, coords, yaw), list(explored_xy),
+            limit=cfg.exploration_branches,
+            travel_heading_rad=self.k.reference_heading_rad(stage, coords, yaw),
+        )  # fmt: skip
+        return [f.xy for f in found_points]
+
+    def domain(self, robot_xy: XY, origin_xy: XY) -> ReachableDomain:
+        """P1's reachable domain: the cells the robot reaches from robot_xy (unknown space
+        beyond the map's edge included: the map grows to cover r_max around both points)."""
+        cfg = self.config
+        reach = cfg.r_max_m + 1.0
+        grid = self.view.grid
+        grid.ensure_covers(
+            (min(origin_xy[0], robot_xy[0]) - reach, min(origin_xy[1], robot_xy[1]) - reach),
+            (max(origin_xy[0], robot_xy[0]) + reach, max(origin_xy[1], robot_xy[1]) + reach),
+        )
+        return reachable_domain(
+            grid,
+            (robot_xy[0], robot_xy[1]),
+            self.footprint_radius_m,
+            cfg.waypoint_clearance_m,
+            max_travel_m=cfg.reach_travel_factor * cfg.r_max_m,
+        )
+
+    def _clearance(self, last: bool) -> ClearanceField | None:
+        """The map's clearance field for the last waypoint (open space counts there)."""
+        if not last or self.config.final_open_space_per_m <= 0.0:
+            return None
+        return self.obstacle_field()
+
+    def obstacle_field(self) -> ClearanceField:
+        """The clearance field of the map's obstacle cells as they are now (computed once per
+        map version: one decision binds, solves and ranks with the same field)."""
+        grid = self.view.grid
+        cached = self._obstacle_cache
+        if cached is None or cached[0] != grid.version:
+            cached = (grid.version, ClearanceField.from_obstacles(grid.frame, grid.occupied))
+            self._obstacle_cache = cached
+        return cached[1]
+
+    def relax(self, name: str, why: str) -> None:
+        """Replace every constraint on or from `name` by type 4 (a node nobody can see)."""
+        self.relaxed[name] = why
+        constraints = tuple(
+            c.with_type(ConstraintType.ANY)
+            if (c.child == name or name in c.parents) and c.ctype is not ConstraintType.ANY
+            else c
+            for c in self.k.constraints
+        )
+        self.k = dataclasses.replace(self.k, constraints=constraints)
+        log.warning("%s relaxed: %s", name, why)
+        self.events.emit("relaxed", f"{name}: {why}", node=name, level="warning")
