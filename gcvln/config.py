@@ -1,7 +1,12 @@
-"""Every hyperparameter and ablation switch of the agent, in one typed, flat config object.
+"""Every hyperparameter and ablation switch of the agent: one typed config tree, in groups.
 
-Each field is overridable by name (a scenario's `agent.params`, `--set agent.params.NAME=VALUE`).
-Fields marked "project choice" are not given by the paper; method.md says why they are set so.
+`AgentConfig` holds the groups solver, tree, perception, navigator, scan, rooms and budget,
+plus the ablation, the seed and the sensor timeout. Every field is overridable by name (a
+scenario's `agent.params`, `--set agent.params.GROUP.FIELD=VALUE`), and so is each field under
+its flat name (`--set agent.params.exclusion_radius_m=0.8`; a renamed field keeps its old flat
+name, e.g. `scan_views` for scan.views). Values are parsed by the fields' annotations.
+Fields marked "project choice" are not given by the paper; docs/method-notes.md says why they
+are set so. Units are in the names.
 """
 
 from __future__ import annotations
@@ -9,8 +14,12 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import enum
+import functools
+import math
+import types
+import typing
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from gcvln.errors import ConfigError
@@ -32,9 +41,14 @@ class Ablation(str, enum.Enum):
     NO_BACKTRACKING = "no_backtracking"
 
 
+def _flat(default: Any, name: str) -> Any:
+    """A field whose flat name (the one before the groups) differs from its own."""
+    return field(default=default, metadata={"flat": name})
+
+
 @dataclass(frozen=True)
-class AgentConfig:
-    """Hyperparameters of GC-VLN as this project runs it. Units are in the names."""
+class SolverConfig:
+    """The constraint library, P1 (waypoints), the object search and P1's objective."""
 
     # Constraint library (paper defaults for types 1-5).
     angle_tolerance_deg: float = 45.0
@@ -45,53 +59,38 @@ class AgentConfig:
     weave_distance_tolerance_m: float = 1.0
     # Project choice: a stated distance d gets tolerance ratio * d.
     stated_distance_tolerance_ratio: float = 0.5
+    # Distance baseline d of a "near" object's type 5 (built into K by build_graph_constraint,
+    # so the agent and `testbench plan` agree). Project choice: "stop next to X" is 1 m from
+    # X's visible centre, where a one-camera map puts it; the paper's generic d is 1.5 m.
+    near_distance_m: float = 1.0
+    # Near and pass objects measure type 5's distance from the object's outline (its footprint
+    # rectangle on the map) rather than its centre (project choice: "the foot of the bed" or
+    # "by the stairs" is about the edge one stands at; False: the paper's centre distance),
+    # with this d for "near" (the edge is closer than the centre; pass keeps distance_m).
+    near_from_outline: bool = False
+    near_outline_distance_m: float = 0.75
 
-    # Solver (P1). Project defaults: the paper gives none.
+    # P1. Project defaults: the paper gives none.
     exclusion_radius_m: float = 1.0
     max_solutions: int = 3
     r_max_m: float = 6.0
     # raster | slsqp. Raster is the default: SLSQP misses the 5 ms median target by far
     # (testbench bench --only solver).
-    solver: str = "raster"
-    solver_seeds: int = 12
-    solver_grid_m: float = 0.05
+    method: str = _flat("raster", "solver")
+    seeds: int = _flat(12, "solver_seeds")
+    grid_m: float = _flat(0.05, "solver_grid_m")
     # Project choice: the raster solver scores a lattice this many times coarser first, then
-    # refines; 1 = exhaustive search of the solver_grid_m lattice.
-    solver_coarse_factor: int = 4
-
-    # Navigation tree.
-    max_expansions: int = 40
-    budget_fraction: float = 0.8
-    exploration_branches: int = 2
-
-    # Perception and mapping.
-    map_cell_m: float = 0.05
-    perception_range_m: float = 5.0
-    scan_views: int = 8
-    obstacle_min_height_m: float = 0.1
-    min_sightings: int = 2
-    detection_min_score: float = 0.3
-    label_matcher: str = "lexical"  # lexical | embedding
-
-    # Local motion.
-    waypoint_tolerance_m: float = 0.35
-    unknown_cell_cost: float = 3.0
-    replan_period_s: float = 1.0
-    stuck_timeout_s: float = 6.0
-    sensor_timeout_s: float = 10.0
-    # Agent behaviour (project choices, gcvln/agent/). A drive that ends on the reachable
-    # point nearest a blocked waypoint counts as arrived within this distance of it:
-    waypoint_accept_m: float = 1.0
+    # refines; 1 = exhaustive search of the grid_m lattice.
+    coarse_factor: int = _flat(4, "solver_coarse_factor")
     # P1's reachable domain and frontiers keep this clearance beyond the footprint radius:
     waypoint_clearance_m: float = 0.1
     # and are bounded along the map: only cells the robot reaches within this multiple of r_max
     # of travel (FMM over free and unknown cells), so a point just behind a wall whose only
     # way round is a long detour is out of P1's domain (0 = no bound, the straight r_max only).
     reach_travel_factor: float = 1.5
-    # No new 360-degree scan within this distance of an earlier scan position:
-    scan_skip_m: float = 1.0
-    # P1's objective as solve_waypoint shapes it (gcvln/solver/shaping.py; feasible
-    # sets unchanged; the agent and `testbench plan` alike). False = the paper's plain objective.
+
+    # P1's objective as solve_waypoint shapes it (gcvln/solver/shaping.py; feasible sets
+    # unchanged; the agent and `testbench plan` alike). False = the paper's plain objective.
     objective_shaping: bool = True
     # Weight of the waypoint edge's angle term when objects constrain the waypoint (1 = paper),
     waypoint_angle_weight_with_objects: float = 0.0
@@ -100,30 +99,11 @@ class AgentConfig:
     # the bed" on the side one comes from, not round its far side). Chosen on the library
     # (docs/method-notes.md: 0.01, a bare tie-break, and 0.1 measured).
     tie_break_per_m: float = 0.1
-    # Distance baseline d of a "near" object's type 5 (built into K by build_graph_constraint,
-    # so the agent and `testbench plan` agree). Project choice: "stop next to X" is 1 m from
-    # X's visible centre, where a one-camera map puts it; the paper's generic d is 1.5 m (set
-    # 1.5 for the paper's value; the library's SR with each: docs in the commit that set it).
-    near_distance_m: float = 1.0
-    # Near and pass objects measure type 5's distance from the object's outline (its footprint
-    # rectangle on the map) rather than its centre (project choice: "the foot of the bed" or
-    # "by the stairs" is about the edge one stands at; False: the paper's centre distance),
-    # with this d for "near" (the edge is closer than the centre; pass keeps distance_m).
-    near_from_outline: bool = False
-    near_outline_distance_m: float = 0.75
     # The last waypoint prefers open space: its objective gains this much per metre of
     # clearance from known obstacles, up to open_space_cap_m (project choice: one stops where
     # a person would stand, in front of the bookshelf rather than wedged beside it; 0: off).
     final_open_space_per_m: float = 0.3
-    # A waypoint found out of reach on the way (the map now shows a wall where it knew nothing)
-    # is solved again once on the updated map before the tree backtracks to its siblings,
-    # which were solved on the same stale map (project choice; False: backtrack at once).
-    resolve_unreachable: bool = True
-    # A drive to an intermediate waypoint that ends short (out of reach, stuck) where the robot
-    # stands meets every constraint of that waypoint, at least L from the stage's start: the
-    # waypoint is taken as reached there, before re-solving or backtracking (project choice:
-    # "go down the hallway" ends where the hallway does; False: re-solve, then backtrack).
-    accept_drive_end: bool = True
+    open_space_cap_m: float = 0.75
     # A near, pass or through object must be in sight of the waypoint it places: no known
     # obstacle on the straight segment between them, bar the last line_of_sight_skip_m next to
     # the object (project choice: the paper's straight-line sets reach through walls, so "stop
@@ -131,67 +111,299 @@ class AgentConfig:
     # the paper's sets).
     object_line_of_sight: bool = True
     line_of_sight_skip_m: float = 0.15
-    open_space_cap_m: float = 0.75
-    # "Into the kitchen" (a room node with relation through): type 5 around the room's centre
-    # (project choice: arrive in the room) instead of method.md's type 3 beyond it (False).
-    room_through_as_near: bool = True
-    # "Walk across the kitchen" when the stage starts inside the kitchen: its waypoint stays in
-    # the room's inferred extent (project choice; False: the room is relaxed to type 4 only).
-    room_inside_bounds: bool = True
-    # The last waypoint: re-solved this many times on arrival with its objects where the map
-    # now puts them, and reached within this tolerance.
-    final_refinements: int = 1
-    final_tolerance_m: float = 0.2
 
+
+@dataclass(frozen=True)
+class TreeConfig:
+    """The navigation tree and the agent's decisions on its branches (project choices)."""
+
+    max_expansions: int = 40
+    exploration_branches: int = 2
+    # A waypoint found out of reach on the way (the map now shows a wall where it knew nothing)
+    # is solved again once on the updated map before the tree backtracks to its siblings,
+    # which were solved on the same stale map (False: backtrack at once).
+    resolve_unreachable: bool = True
+    # A drive to an intermediate waypoint that ends short (out of reach, stuck) where the robot
+    # stands meets every constraint of that waypoint, at least L from the stage's start: the
+    # waypoint is taken as reached there, before re-solving or backtracking ("go down the
+    # hallway" ends where the hallway does; False: re-solve, then backtrack).
+    accept_drive_end: bool = True
+    # A drive that ends on the reachable point nearest a blocked waypoint counts as arrived
+    # within this distance of it.
+    waypoint_accept_m: float = 1.0
+    # The last waypoint is re-solved this many times on arrival with its objects where the map
+    # now puts them.
+    final_refinements: int = 1
+
+
+@dataclass(frozen=True)
+class PerceptionConfig:
+    """The BEV map, the detections folded into it and the label matcher."""
+
+    map_cell_m: float = 0.05
+    perception_range_m: float = 5.0
+    obstacle_min_height_m: float = 0.1
+    min_sightings: int = 2
+    detection_min_score: float = 0.3
+    label_matcher: str = "lexical"  # lexical | embedding
+
+
+@dataclass(frozen=True)
+class NavigatorConfig:
+    """Local motion: goal tolerances, replanning, stuck detection and recovery, speed."""
+
+    waypoint_tolerance_m: float = 0.35
+    final_tolerance_m: float = 0.2  # the last waypoint is reached within this
+    unknown_cell_cost: float = 3.0
+    replan_period_s: float = 1.0
+    stuck_timeout_s: float = 6.0
+    stuck_distance_m: float = 0.1
+    stuck_rotation_rad: float = 0.3
+    backoff_s: float = 1.5
+    backoff_speed_m_s: float = 0.15
+    rotate_s: float = 2.0
+    max_recoveries: int = 3
+    deviation_replan_m: float = 0.6
+    blocked_lookahead_m: float = 2.0
+    clear_footprint_fraction: float = 0.8  # mark this much of the footprint free under the robot
+    clearance_m: float = 0.3  # paths keep this far beyond the inflation when there is room
+    # A cap on the linear speed below the robot's own limit (None: the robot's limit).
+    max_linear_speed_m_s: float | None = None
+
+
+@dataclass(frozen=True)
+class ScanConfig:
+    """The 360-degree look-around at a waypoint (gcvln.agent.scan)."""
+
+    views: int = _flat(8, "scan_views")
+    # No new scan within this distance of an earlier scan position (project choice).
+    skip_m: float = _flat(1.0, "scan_skip_m")
+    speed_fraction: float = 0.6  # of the robot's angular speed limit
+    heading_tolerance_rad: float = math.radians(4.0)
+    gain: float = 2.5
+    view_timeout_s: float = 4.0
+
+
+@dataclass(frozen=True)
+class RoomsConfig:
+    """Rooms as graph nodes (gcvln.agent.rooms; project choices)."""
+
+    # "Into the kitchen" (a room node with relation through): type 5 around the room's centre
+    # (arrive in the room) instead of method.md's type 3 beyond it (False).
+    through_as_near: bool = _flat(True, "room_through_as_near")
+    # "Walk across the kitchen" when the stage starts inside the kitchen: its waypoint stays in
+    # the room's inferred extent (False: the room is relaxed to type 4 only).
+    inside_bounds: bool = _flat(True, "room_inside_bounds")
+    # A room's extent is its marker objects' bounding box grown by this much (about half a
+    # room: markers stand along its walls, and the robot standing inside is already "in" it).
+    margin_m: float = 2.5
+
+
+@dataclass(frozen=True)
+class BudgetConfig:
+    """The agent's own limits as a share of the scenario's (method.md section 6)."""
+
+    fraction: float = _flat(0.8, "budget_fraction")
+
+
+@dataclass(frozen=True)
+class AgentConfig:
+    """Hyperparameters of GC-VLN as this project runs it, in groups. Units are in the names."""
+
+    solver: SolverConfig = field(default_factory=SolverConfig)
+    tree: TreeConfig = field(default_factory=TreeConfig)
+    perception: PerceptionConfig = field(default_factory=PerceptionConfig)
+    navigator: NavigatorConfig = field(default_factory=NavigatorConfig)
+    scan: ScanConfig = field(default_factory=ScanConfig)
+    rooms: RoomsConfig = field(default_factory=RoomsConfig)
+    budget: BudgetConfig = field(default_factory=BudgetConfig)
+    # A sensor (or the detector) silent or failing this long is a fault.
+    sensor_timeout_s: float = 10.0
     # Ablation switch and the seed for every random choice of the agent.
     ablation: Ablation = Ablation.NONE
     seed: int = 0
 
     @classmethod
     def field_names(cls) -> list[str]:
-        return [f.name for f in dataclasses.fields(cls)]
+        """Every parameter's path: 'GROUP.FIELD' for the groups' fields, then the top level's."""
+        return list(_paths())
 
-    def with_params(self, params: Mapping[str, Any]) -> AgentConfig:
-        """A copy with the named fields replaced; unknown names and bad values raise ConfigError."""
-        names = self.field_names()
-        types = {f.name: f.type for f in dataclasses.fields(self)}
-        updates: dict[str, Any] = {}
-        for name, value in params.items():
-            if name not in names:
-                hint = difflib.get_close_matches(name, names, n=1)
-                suggestion = f" (did you mean '{hint[0]}'?)" if hint else ""
-                raise ConfigError(f"unknown agent parameter '{name}'{suggestion}")
-            updates[name] = _coerce(name, str(types[name]), value)
-        return dataclasses.replace(self, **updates)
+    @classmethod
+    def flat_names(cls) -> list[str]:
+        """The flat names (one per field) accepted beside the paths."""
+        return list(_flat_names())
+
+    def with_params(self, params: Mapping[str, Any] | None = None, **named: Any) -> AgentConfig:
+        """A copy with the named fields replaced: keys are flat names, 'GROUP.FIELD' paths or
+        a group's name with a mapping of its fields. Values are parsed by the fields'
+        annotations; unknown names and bad values raise ConfigError (its `key` names the
+        offending parameter)."""
+        updates: dict[str, dict[str, Any]] = {}
+        for key, value in {**(params or {}), **named}.items():
+            for (group, name), item, where in _expand(str(key), value):
+                updates.setdefault(group, {})[name] = _coerce(group, name, item, where)
+        top = updates.pop("", {})
+        groups = {g: dataclasses.replace(getattr(self, g), **v) for g, v in updates.items()}
+        return dataclasses.replace(self, **groups, **top)
+
+    def to_json(self) -> dict[str, Any]:
+        """Every field by group (the ablation by its value)."""
+        out: dict[str, Any] = {}
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if dataclasses.is_dataclass(value) and not isinstance(value, type):
+                out[f.name] = dataclasses.asdict(value)
+            else:
+                out[f.name] = value.value if isinstance(value, enum.Enum) else value
+        return out
 
 
-def _coerce(name: str, type_name: str, value: Any) -> Any:
+# ---------------------------------------------------------------------------------------------
+# names and parsing
+
+Path = tuple[str, str]  # (group, field); group "" for AgentConfig's own fields
+
+
+@functools.cache
+def _groups() -> dict[str, type]:
+    hints = typing.get_type_hints(AgentConfig)
+    return {
+        f.name: hints[f.name]
+        for f in dataclasses.fields(AgentConfig)
+        if dataclasses.is_dataclass(hints[f.name])
+    }
+
+
+@functools.cache
+def _fields() -> dict[Path, tuple[dataclasses.Field[Any], Any]]:
+    """(group, field) -> (the field, its resolved annotation)."""
+    out: dict[Path, tuple[dataclasses.Field[Any], Any]] = {}
+    groups = _groups()
+    top_hints = typing.get_type_hints(AgentConfig)
+    for f in dataclasses.fields(AgentConfig):
+        if f.name in groups:
+            hints = typing.get_type_hints(groups[f.name])
+            for g in dataclasses.fields(groups[f.name]):
+                out[(f.name, g.name)] = (g, hints[g.name])
+        else:
+            out[("", f.name)] = (f, top_hints[f.name])
+    return out
+
+
+@functools.cache
+def _paths() -> dict[str, Path]:
+    return {(f"{g}.{n}" if g else n): (g, n) for g, n in _fields()}
+
+
+@functools.cache
+def _flat_names() -> dict[str, Path]:
+    out: dict[str, Path] = {}
+    for path, (f, _) in _fields().items():
+        name = f.metadata.get("flat", f.name)
+        if name in out:
+            raise AssertionError(f"two config fields share the flat name '{name}'")
+        out[name] = path
+    return out
+
+
+def _expand(key: str, value: Any) -> list[tuple[Path, Any, tuple[str, ...]]]:
+    """One params entry -> (the (group, field) it sets, the value, where it is in params)."""
+    groups = _groups()
+    if key in groups and isinstance(value, Mapping):
+        known = [f.name for f in dataclasses.fields(groups[key])]
+        out: list[tuple[Path, Any, tuple[str, ...]]] = []
+        for name, item in value.items():
+            if name not in known:
+                raise _unknown(f"{key}.{name}", str(name), known, (key, str(name)))
+            out.append(((key, str(name)), item, (key, str(name))))
+        return out
+    flat = _flat_names()
+    if key in flat:
+        return [(flat[key], value, (key,))]
+    paths = _paths()
+    if key in paths:
+        return [(paths[key], value, (key,))]
+    if key in groups:
+        raise ConfigError(
+            f"agent parameter group '{key}' takes a mapping of its fields "
+            f"({', '.join(f.name for f in dataclasses.fields(groups[key]))}), got {value!r}",
+            (key,),
+        )
+    raise _unknown(key, key, [*flat, *paths, *groups], (key,))
+
+
+def _unknown(shown: str, name: str, known: list[str], key: tuple[str, ...]) -> ConfigError:
+    hint = difflib.get_close_matches(name, known, n=1)
+    suggestion = f" (did you mean '{hint[0]}'?)" if hint else ""
+    return ConfigError(f"unknown agent parameter '{shown}'{suggestion}", key)
+
+
+def _coerce(group: str, field_name: str, value: Any, where: tuple[str, ...]) -> Any:
+    """`value` as the annotation of the field wants it; ConfigError (at `where`) if it is not
+    one. Ints are counts or seeds (never negative); floats must be finite."""
+    _, hint = _fields()[(group, field_name)]
+    name = ".".join(where)  # as the caller wrote it
+    optional, base = _optional(hint)
+    if value is None or (optional and isinstance(value, str) and value.lower() in ("none", "null")):
+        if optional:
+            return None
+        raise ConfigError(f"agent parameter '{name}' needs a value", where)
+    if isinstance(value, Mapping | list | tuple | set):
+        raise ConfigError(
+            f"agent parameter '{name}' must be {_kind(base)}, got {type(value).__name__} {value!r}",
+            where,
+        )
     try:
-        if type_name == "bool":
-            if isinstance(value, bool):
-                return value
-            if isinstance(value, str) and value.lower() in ("true", "false", "1", "0"):
-                return value.lower() in ("true", "1")
-            raise ValueError
-        if type_name == "float":
-            if isinstance(value, bool):
-                raise ValueError
-            return float(value)
-        if type_name == "int":
-            if isinstance(value, bool) or (isinstance(value, float) and not value.is_integer()):
-                raise ValueError
-            return int(value)
-        if type_name == "str":
-            if not isinstance(value, str):
-                raise ValueError
-            return value
-        if type_name == "Ablation":
-            return Ablation(value)
-    except ValueError:
+        return _parse(base, value, name, where)
+    except (ValueError, TypeError):
         pass
-    else:
+    if isinstance(base, type) and issubclass(base, enum.Enum):
+        allowed = ", ".join(str(m.value) for m in base)
+        raise ConfigError(f"agent parameter '{name}': '{value}' is not one of {allowed}", where)
+    raise ConfigError(f"agent parameter '{name}' must be {_kind(base)}, got {value!r}", where)
+
+
+def _parse(base: Any, value: Any, name: str, where: tuple[str, ...]) -> Any:
+    if base is bool:
+        if isinstance(value, bool):
+            return value
+        if isinstance(value, str) and value.lower() in ("true", "false", "1", "0"):
+            return value.lower() in ("true", "1")
+        raise ValueError
+    if base is int:
+        if isinstance(value, bool) or (isinstance(value, float) and not value.is_integer()):
+            raise ValueError
+        count = int(value)
+        if count < 0:
+            raise ConfigError(f"agent parameter '{name}' must be 0 or more, got {value!r}", where)
+        return count
+    if base is float:
+        if isinstance(value, bool):
+            raise ValueError
+        number = float(value)
+        if not math.isfinite(number):
+            raise ConfigError(f"agent parameter '{name}' must be finite, got {value!r}", where)
+        return number
+    if base is str:
+        if not isinstance(value, str):
+            raise ValueError
         return value
-    if type_name == "Ablation":
-        allowed = ", ".join(a.value for a in Ablation)
-        raise ConfigError(f"agent parameter '{name}': '{value}' is not one of {allowed}")
-    raise ConfigError(f"agent parameter '{name}' must be a {type_name}, got {value!r}")
+    if isinstance(base, type) and issubclass(base, enum.Enum):
+        return base(value)
+    raise TypeError(f"no parser for {base!r}")  # a field type this module does not know
+
+
+def _optional(hint: Any) -> tuple[bool, Any]:
+    """(whether None is allowed, the type without None) of an annotation."""
+    if typing.get_origin(hint) in (typing.Union, types.UnionType):
+        args = [a for a in typing.get_args(hint) if a is not type(None)]
+        if len(args) == 1:
+            return True, args[0]
+    return False, hint
+
+
+def _kind(base: Any) -> str:
+    if isinstance(base, type) and issubclass(base, enum.Enum):
+        return "one of " + ", ".join(str(m.value) for m in base)
+    names = {bool: "true or false", int: "a whole number", float: "a number", str: "a string"}
+    return names.get(base, getattr(base, "__name__", str(base)))

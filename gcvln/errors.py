@@ -10,7 +10,12 @@ class InstructionError(GcvlnError):
 
 
 class ConfigError(GcvlnError):
-    """An unknown or invalid hyperparameter."""
+    """An unknown or invalid hyperparameter; `key` is where it sits in the parameters given
+    (("navigator", "max_linear_speed_m_s") or ("exclusion_radius_m",)), () when unknown."""
+
+    def __init__(self, message: str, key: tuple[str, ...] = ()) -> None:
+        super().__init__(message)
+        self.key = key
 
 
 class DecomposerError(GcvlnError):

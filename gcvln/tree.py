@@ -269,7 +269,7 @@ class NavigationTree:
         items = list(solutions)
         if self.config.ablation is Ablation.RANDOM_SOLUTION_ORDER and len(items) > 1:
             items = [items[i] for i in self._rng.permutation(len(items))]
-        allowed = max(0, self.config.exploration_branches - self._explorations_on_path(level))
+        allowed = max(0, self.config.tree.exploration_branches - self._explorations_on_path(level))
         added: list[TreeNode] = []
         for rank, sol in enumerate(items):
             added.append(
@@ -316,7 +316,7 @@ class NavigationTree:
         here = self.current
         if self._status[here.id] is Status.VISITED and self._next_index(here) >= len(self.order):
             return self._finish(here, "reached_goal")
-        if budget_exceeded or self.expansions >= self.config.max_expansions:
+        if budget_exceeded or self.expansions >= self.config.tree.max_expansions:
             return self._finish(self.best_leaf(), "search_bound")
         if self._status[here.id] is Status.VISITED:
             if here.id not in self._solved:

@@ -41,7 +41,6 @@ from gcvln.agent.node_solver import (
     unlocatable_nodes,
 )
 from gcvln.agent.perception import Perception
-from gcvln.agent.rooms import ROOM_MARGIN_M
 from gcvln.agent.scan import ScanBehaviour
 from gcvln.agent.views import ObjectView, PlanView, RegionView, plan_view, region_outlines
 from gcvln.config import AgentConfig
@@ -88,7 +87,7 @@ class GcvlnAgent:
     """Algorithm 1 over the agent's ports. See the module docstring for the behaviour.
 
     instruction: the text (or pass `graph`, an already decomposed InstructionGraph);
-    detector: the Detector port; matcher: a LabelMatcher (default: config.label_matcher);
+    detector: the Detector port; matcher: a LabelMatcher (default: config.perception.label_matcher);
     decomposer: a Decomposer or its name (rules | llm); budget: the agent's time and distance
     budget (already scaled, see Budget.from_limits); known_labels: the detector's closed
     vocabulary when it has one (None for an open-vocabulary detector); map_view: the map the
@@ -128,12 +127,12 @@ class GcvlnAgent:
         self.perception = Perception(
             self.config, robot, detector, self.matcher, detector_prompts(k, unlocatable)
         )
-        view = map_view or PerceptionMapView(self.perception, ROOM_MARGIN_M)
+        view = map_view or PerceptionMapView(self.perception, self.config.rooms.margin_m)
         self.node_solver = NodeSolver(
             k, self.config, self.matcher, view, robot.footprint_radius_m, self.events, unlocatable
         )
-        self.nav = LocalNavigator(robot, self.config)
-        self.scan = ScanBehaviour(robot, self.config.scan_views)
+        self.nav = LocalNavigator(robot, self.config.navigator)
+        self.scan = ScanBehaviour(robot, self.config.scan)
         self.tree: NavigationTree | None = None
         self.mode = Mode.START
         self.planning_ms: list[float] = []
@@ -230,7 +229,7 @@ class GcvlnAgent:
     def _hard_limit(self) -> bool:
         """Half-way between the budget and the scenario's limit: the final drive ends here."""
         return self.budget.past_hard_limit(
-            self.events.now_s, self.driven_m, self.config.budget_fraction
+            self.events.now_s, self.driven_m, self.config.budget.fraction
         )
 
     # -- behaviours ---------------------------------------------------------------------------
@@ -239,7 +238,7 @@ class GcvlnAgent:
         self.scan.start(pose, t)
         self.mode = Mode.SCAN
         self.events.emit(
-            "scan", f"scanning {self.config.scan_views} views at ({pose.x:.2f}, {pose.y:.2f})"
+            "scan", f"scanning {self.config.scan.views} views at ({pose.x:.2f}, {pose.y:.2f})"
         )
 
     def _drive_to(self, task: _DriveTask) -> None:
@@ -247,7 +246,11 @@ class GcvlnAgent:
         final = task.purpose in ("final", "refine") or (
             self.tree is not None and self.tree.current.level == len(self.order) - 1
         )
-        tol = self.config.final_tolerance_m if final else self.config.waypoint_tolerance_m
+        tol = (
+            self.config.navigator.final_tolerance_m
+            if final
+            else self.config.navigator.waypoint_tolerance_m
+        )
         follower = self.nav.follower
         follower.params = dataclasses.replace(follower.params, goal_tolerance_m=tol)
         self.nav.set_goal(task.goal_xy)
@@ -268,7 +271,7 @@ class GcvlnAgent:
             return nav.twist
         gap = math.dist((pose.x, pose.y), task.goal_xy)
         arrived = nav.status is NavStatus.REACHED or (
-            nav.status is NavStatus.UNREACHABLE and gap <= self.config.waypoint_accept_m
+            nav.status is NavStatus.UNREACHABLE and gap <= self.config.tree.waypoint_accept_m
         )
         self.nav.cancel()
         if task.purpose == "final":
@@ -301,7 +304,7 @@ class GcvlnAgent:
         """Re-solve the last waypoint with its objects where the map now puts them (the approach
         saw them closer and fuller); drive there if it moved. True when a drive started."""
         assert self.tree is not None
-        if self._refinements >= self.config.final_refinements:
+        if self._refinements >= self.config.tree.final_refinements:
             return False
         self._refinements += 1
         current = self.tree.current
@@ -325,7 +328,7 @@ class GcvlnAgent:
             "refined", f"{current.node} re-solved at ({best[0]:.2f}, {best[1]:.2f}), "
             f"{moved:.2f} m away", node=current.node, xy=list(best),
         )  # fmt: skip
-        if moved <= self.config.final_tolerance_m:
+        if moved <= self.config.navigator.final_tolerance_m:
             return False
         self._drive_to(_DriveTask(best, "refine", current.node, "stop"))
         return True
@@ -334,18 +337,21 @@ class GcvlnAgent:
         """A drive to an intermediate waypoint ended short, but where the robot stands meets
         every constraint of that waypoint on the map as it is now, at least L from the stage's
         start ("go down the hallway" as far as the hallway goes): the waypoint moves here and
-        counts as reached (config.accept_drive_end). True when it did."""
+        counts as reached (config.tree.accept_drive_end). True when it did."""
         tree = self.tree
         assert tree is not None
         current = tree.current
-        if not self.config.accept_drive_end or not current.is_waypoint:
+        if not self.config.tree.accept_drive_end or not current.is_waypoint:
             return False
         if current.level == len(self.order) - 1:
             return False  # the stop itself is placed by refinement, not by where a drive ended
         here = (float(pose.x), float(pose.y))
         stage = self.k.node(current.node).stage
         coords = tree.path_coords()
-        if math.dist(here, coords[waypoint_name(stage - 1)]) < self.config.exclusion_radius_m:
+        if (
+            math.dist(here, coords[waypoint_name(stage - 1)])
+            < self.config.solver.exclusion_radius_m
+        ):
             return False
         constraints = self.node_solver.bind_waypoint(current.node, coords, tree.path_outlines())
         point = np.asarray([here])
@@ -367,13 +373,15 @@ class GcvlnAgent:
         tree = self.tree
         assert tree is not None
         current = tree.current
-        if not self.config.resolve_unreachable:
+        if not self.config.tree.resolve_unreachable:
             return False
         if current.id in self._resolved or not current.is_waypoint:
             return False
         self._resolved.add(current.id)
         sols = self._solve_again(current, tree.path_coords(), tree.path_outlines(), pose)
-        fresh = [s for s in sols if math.dist(s.xy, current.xy) > self.config.waypoint_accept_m]
+        fresh = [
+            s for s in sols if math.dist(s.xy, current.xy) > self.config.tree.waypoint_accept_m
+        ]
         if not fresh:
             return False
         best = fresh[0].xy
@@ -406,7 +414,7 @@ class GcvlnAgent:
         return sols
 
     def _scanned_near(self, pose: Pose2D) -> bool:
-        return any(math.dist(s, (pose.x, pose.y)) <= self.config.scan_skip_m for s in self._scans)
+        return any(math.dist(s, (pose.x, pose.y)) <= self.config.scan.skip_m for s in self._scans)
 
     def _stop(self, reason: str, message: str) -> None:
         self.mode = Mode.STOPPED
@@ -461,7 +469,7 @@ class GcvlnAgent:
             self._stop("stopped", f"reached the last waypoint {done.node.node}")
             return
         gap = math.dist((pose.x, pose.y), done.drive_xy)
-        if gap <= self.config.waypoint_tolerance_m or self._hard_limit():
+        if gap <= self.config.navigator.waypoint_tolerance_m or self._hard_limit():
             self._stop("search_bound", f"search over ({done.reason}) at the best leaf")
             return
         self._drive_to(_DriveTask(done.drive_xy, "final", done.node.node, "stop"))
@@ -473,7 +481,7 @@ class GcvlnAgent:
         got = self.node_solver.solve(name, tree, (pose.x, pose.y), self._scans)
         if self.k.node(name).kind is NodeKind.WAYPOINT:
             self._regions = region_outlines(
-                name, got.constraints, got.origin_xy, self.config.r_max_m
+                name, got.constraints, got.origin_xy, self.config.solver.r_max_m
             )
         added = tree.add_solutions(level, got.solutions, got.frontiers)
         self._report(got, added)

@@ -182,7 +182,7 @@ def direction_frontiers(
     reachable: Reachable | None = None,
     rng_seed: int | None = None,
 ) -> list[tuple[float, float]]:
-    """Up to config.exploration_branches reachable points toward the stage's direction (any
+    """Up to config.tree.exploration_branches reachable points toward the stage's direction (any
     direction when unknown), farther than L from the robot: P1 of a type 1 (or 4) constraint
     centred on the robot."""
     direction = k.stage_direction_rad(stage, coords, start_yaw_rad)
@@ -193,13 +193,13 @@ def direction_frontiers(
         stage,
         EdgeRole.WAYPOINT,
         heading_offset_deg=None if direction is None else 0.0,
-        angle_tolerance_deg=config.angle_tolerance_deg,
+        angle_tolerance_deg=config.solver.angle_tolerance_deg,
     )
     bound = spec.bind({"robot": robot_xy}, direction or 0.0)
     problem = WaypointProblem.from_config((bound,), robot_xy, config, reachable, rng_seed)
     far = [
         s.xy
-        for s in RasterSolver(config.solver_coarse_factor).solve(problem)
-        if math.dist(s.xy, robot_xy) > config.exclusion_radius_m
+        for s in RasterSolver(config.solver.coarse_factor).solve(problem)
+        if math.dist(s.xy, robot_xy) > config.solver.exclusion_radius_m
     ]
-    return far[: config.exploration_branches]
+    return far[: config.tree.exploration_branches]

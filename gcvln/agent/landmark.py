@@ -68,8 +68,8 @@ class LandmarkAgent:
             raise InstructionError("the landmark baseline needs an object in the instruction")
         self.target = names[-1]
         self.perception = Perception(self.config, robot, detector, self.matcher, [self.target])
-        self.nav = LocalNavigator(robot, self.config)
-        self.scan = ScanBehaviour(robot, self.config.scan_views)
+        self.nav = LocalNavigator(robot, self.config.navigator)
+        self.scan = ScanBehaviour(robot, self.config.scan)
         self.mode = _Mode.SCAN
         self._started = False
         self._goal_is_object = False
@@ -116,7 +116,7 @@ class LandmarkAgent:
         return self.nav.follower.brake(t)
 
     def _stop_distance(self) -> float:
-        return self.robot.footprint_radius_m + self.config.near_distance_m
+        return self.robot.footprint_radius_m + self.config.solver.near_distance_m
 
     def _scan(self, pose: Pose2D, t: float) -> None:
         self.nav.cancel()
@@ -140,10 +140,13 @@ class LandmarkAgent:
             )
         grid = self.perception.map.grid
         domain = reachable_domain(
-            grid, (pose.x, pose.y), self.robot.footprint_radius_m, self.config.waypoint_clearance_m
+            grid,
+            (pose.x, pose.y),
+            self.robot.footprint_radius_m,
+            self.config.solver.waypoint_clearance_m,
         )
         frontiers = frontier_points(
-            grid, domain, (pose.x, pose.y), self.config.r_max_m, None, self._scans, limit=1
+            grid, domain, (pose.x, pose.y), self.config.solver.r_max_m, None, self._scans, limit=1
         )
         if not frontiers:
             return self._stop("search_bound", f"no {self.target} and nothing left to explore")

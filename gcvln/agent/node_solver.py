@@ -211,7 +211,7 @@ class NodeSolver:
             if extent is not None:
                 if extent.contains(origin):
                     self.relax(name, f"the stage starts inside the {ref.name}: type 4")
-                    if self.config.room_inside_bounds:
+                    if self.config.rooms.inside_bounds:
                         self.room_bounds[node.stage] = extent.box
                     return NodeSolve(
                         name, Outcome.INSIDE_ROOM, constraints, (origin,), (), origin, robot_xy
@@ -229,7 +229,7 @@ class NodeSolver:
             ref.name, constraints, candidates, search_xy, self.config, direction, ref.ordinal,
             self.matcher, travel_rad=travel,
             count_from_xy=self.k.reference_segment_start(node.stage, coords),
-            sight=self.obstacle_field() if self.config.object_line_of_sight else None,
+            sight=self.obstacle_field() if self.config.solver.object_line_of_sight else None,
         )  # fmt: skip
         frontiers = self.frontiers(
             node.stage, level, coords, origin, robot_xy, explored_xy, found=bool(sols)
@@ -243,14 +243,14 @@ class NodeSolver:
         self, name: str, coords: Mapping[str, XY], outlines: Mapping[str, Outline]
     ) -> tuple[BoundConstraint, ...]:
         """K's constraints on waypoint `name`, with line of sight to the objects that place it
-        (config.object_line_of_sight) and the room bound of a stage that starts inside the
-        room it names (config.room_inside_bounds)."""
+        (config.solver.object_line_of_sight) and the room bound of a stage that starts inside the
+        room it names (config.rooms.inside_bounds)."""
         stage = self.k.node(name).stage
         constraints = self.k.bind(name, coords, self.start_yaw_rad, outlines)
-        if self.config.object_line_of_sight:
+        if self.config.solver.object_line_of_sight:
             constraints = add_line_of_sight(
                 self.k, constraints, dict(coords), self.obstacle_field(), outlines,
-                self.config.line_of_sight_skip_m,
+                self.config.solver.line_of_sight_skip_m,
             )  # fmt: skip
         box = self.room_bounds.get(stage)
         if box is None:
@@ -298,9 +298,9 @@ class NodeSolver:
                 cfg.seed + level,
             )  # fmt: skip
         found_points = frontier_points(
-            self.view.grid, self.domain(robot_xy, origin_xy), origin_xy, cfg.r_max_m,
+            self.view.grid, self.domain(robot_xy, origin_xy), origin_xy, cfg.solver.r_max_m,
             self.k.stage_direction_rad(stage, coords, yaw), list(explored_xy),
-            limit=cfg.exploration_branches,
+            limit=cfg.tree.exploration_branches,
             travel_heading_rad=self.k.reference_heading_rad(stage, coords, yaw),
         )  # fmt: skip
         return [f.xy for f in found_points]
@@ -309,7 +309,7 @@ class NodeSolver:
         """P1's reachable domain: the cells the robot reaches from robot_xy (unknown space
         beyond the map's edge included: the map grows to cover r_max around both points)."""
         cfg = self.config
-        reach = cfg.r_max_m + 1.0
+        reach = cfg.solver.r_max_m + 1.0
         grid = self.view.grid
         grid.ensure_covers(
             (min(origin_xy[0], robot_xy[0]) - reach, min(origin_xy[1], robot_xy[1]) - reach),
@@ -319,13 +319,13 @@ class NodeSolver:
             grid,
             (robot_xy[0], robot_xy[1]),
             self.footprint_radius_m,
-            cfg.waypoint_clearance_m,
-            max_travel_m=cfg.reach_travel_factor * cfg.r_max_m,
+            cfg.solver.waypoint_clearance_m,
+            max_travel_m=cfg.solver.reach_travel_factor * cfg.solver.r_max_m,
         )
 
     def _clearance(self, last: bool) -> ClearanceField | None:
         """The map's clearance field for the last waypoint (open space counts there)."""
-        if not last or self.config.final_open_space_per_m <= 0.0:
+        if not last or self.config.solver.final_open_space_per_m <= 0.0:
             return None
         return self.obstacle_field()
 

@@ -15,7 +15,7 @@ from gcvln.agent.views import ObjectView, occupancy_values
 from gcvln.config import AgentConfig
 from gcvln.errors import PerceptionError
 from gcvln.geometry.grid import GridFrame
-from gcvln.mapping.bev_map import BevMap, MapParams
+from gcvln.mapping.bev_map import BevMap, MapConfig
 from gcvln.mapping.objects import ObjectInstance
 from gcvln.ports import Detector, LabelMatcher
 from gcvln.types import RgbdFrame, RobotSpec
@@ -34,7 +34,7 @@ class Perception:
         matcher: LabelMatcher,
         prompts: Sequence[str],
     ) -> None:
-        self.map = BevMap(MapParams.from_config(config, robot))
+        self.map = BevMap(MapConfig.from_config(config, robot))
         self.detector = detector
         self.matcher = matcher
         self.prompts = tuple(dict.fromkeys(prompts))

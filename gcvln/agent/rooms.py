@@ -23,11 +23,6 @@ ROOM_PRIOR: dict[str, tuple[str, ...]] = {
     "office": ("desk", "bookshelf"),
 }
 
-# A room's extent is its marker objects' bounding box grown by this much (m; about half a room,
-# markers stand along its walls): the robot standing
-# inside it is already "in" the room.
-ROOM_MARGIN_M = 2.5
-
 
 def room_key(name: str) -> str | None:
     """The prior's key for a room name ("the Kitchen" -> "kitchen"), None when unknown."""
@@ -63,10 +58,10 @@ def room_region(
     name: str,
     objects: Sequence[ObjectCandidate],
     matches: Callable[[str, str], bool],
-    margin_m: float = ROOM_MARGIN_M,
+    margin_m: float,
 ) -> RoomExtent | None:
-    """The extent of the room from its marker objects among `objects` (their centres), or None
-    when none is on the map yet."""
+    """The extent of the room from its marker objects among `objects` (their centres; the box
+    grown by margin_m, config.rooms.margin_m), or None when none is on the map yet."""
     markers = room_markers(name)
     found = [o for o in objects if any(matches(m, o.label) for m in markers)]
     if not found:

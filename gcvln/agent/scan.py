@@ -9,28 +9,19 @@ into the map by the caller whatever the scan does; the scan only says when it ha
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
+from gcvln.config import ScanConfig
 from gcvln.types import Pose2D, RobotSpec, Twist, wrap_angle
 
 
-@dataclass(frozen=True)
-class ScanParams:
-    """Turning speed (fraction of the robot's limit), heading tolerance and per-view timeout."""
-
-    speed_fraction: float = 0.6
-    heading_tolerance_rad: float = math.radians(4.0)
-    gain: float = 2.5
-    view_timeout_s: float = 4.0
-
-
 class ScanBehaviour:
-    """Turns in place through `views` evenly spaced headings; `step` returns None when done."""
+    """Turns in place through config.views evenly spaced headings; `step` returns None when
+    done."""
 
-    def __init__(self, robot: RobotSpec, views: int, params: ScanParams | None = None) -> None:
+    def __init__(self, robot: RobotSpec, config: ScanConfig | None = None) -> None:
         self.robot = robot
-        self.views = max(1, int(views))
-        self.params = params or ScanParams()
+        self.params = config or ScanConfig()
+        self.views = max(1, int(self.params.views))
         self._targets: list[float] = []
         self._index = 0
         self._settled_s: float | None = None

@@ -226,8 +226,8 @@ def build_graph_constraint(graph: InstructionGraph, config: AgentConfig) -> Grap
                         EdgeRole.OBJECT,
                         ref.relation,
                         heading_offset_deg=stage.heading_offset_deg,
-                        distance_m=config.weave_extra_distance_m,
-                        distance_tolerance_m=config.weave_distance_tolerance_m,
+                        distance_m=config.solver.weave_extra_distance_m,
+                        distance_tolerance_m=config.solver.weave_distance_tolerance_m,
                     )
                 )
                 continue
@@ -240,9 +240,9 @@ def _waypoint_constraint(
     t: int, stage: Stage, w_prev: str, w: str, config: AgentConfig
 ) -> Constraint:
     offset = stage.heading_offset_deg
-    d, dd = config.distance_m, config.distance_tolerance_m
+    d, dd = config.solver.distance_m, config.solver.distance_tolerance_m
     if stage.distance_m is not None:
-        d, dd = stage.distance_m, config.stated_distance_tolerance_ratio * stage.distance_m
+        d, dd = stage.distance_m, config.solver.stated_distance_tolerance_ratio * stage.distance_m
     if offset is not None:
         ctype = (
             ConstraintType.ANGLE_DISTANCE if stage.distance_m is not None else ConstraintType.ANGLE
@@ -256,7 +256,7 @@ def _waypoint_constraint(
         t,
         EdgeRole.WAYPOINT,
         heading_offset_deg=offset,
-        angle_tolerance_deg=config.angle_tolerance_deg,
+        angle_tolerance_deg=config.solver.angle_tolerance_deg,
         distance_m=d,
         distance_tolerance_m=dd,
     )
@@ -290,9 +290,9 @@ def _search_constraint(
         EdgeRole.SEARCH,
         ref.relation,
         heading_offset_deg=offset,
-        angle_tolerance_deg=config.angle_tolerance_deg,
-        distance_m=config.distance_m,
-        distance_tolerance_m=config.distance_tolerance_m,
+        angle_tolerance_deg=config.solver.angle_tolerance_deg,
+        distance_m=config.solver.distance_m,
+        distance_tolerance_m=config.solver.distance_tolerance_m,
     )
 
 
@@ -302,13 +302,13 @@ def _target_constraint(
     rule = rule_for(ref.relation)
     assert rule.target_type is not None
     ctype = rule.target_type
-    if ref.room and ctype is ConstraintType.THROUGH and config.room_through_as_near:
+    if ref.room and ctype is ConstraintType.THROUGH and config.rooms.through_as_near:
         # "into the kitchen": a room's centre (from its marker objects, which stand along its
         # walls) is no passage to continue through; type 3 beyond it lands behind the far wall.
         ctype = ConstraintType.DISTANCE
     parents = (w_prev, name) if ctype is ConstraintType.THROUGH else (name, w_prev)
     outline = (
-        config.near_from_outline
+        config.solver.near_from_outline
         and ctype is ConstraintType.DISTANCE
         and not ref.room
         and ref.relation in (Relation.NEAR, Relation.PASS)
@@ -321,10 +321,10 @@ def _target_constraint(
         EdgeRole.OBJECT,
         ref.relation,
         heading_offset_deg=stage.heading_offset_deg,
-        angle_tolerance_deg=config.angle_tolerance_deg,
-        # "stop next to X": near objects take their own d (config.near_distance_m; paper 1.5 m).
+        angle_tolerance_deg=config.solver.angle_tolerance_deg,
+        # "stop next to X": near objects take their own d (solver.near_distance_m; paper 1.5 m).
         distance_m=_target_distance_m(ref, outline, config),
-        distance_tolerance_m=config.distance_tolerance_m,
+        distance_tolerance_m=config.solver.distance_tolerance_m,
         halfplane=rule.halfplane,
         from_outline=outline,
     )
@@ -332,8 +332,8 @@ def _target_constraint(
 
 def _target_distance_m(ref: ObjectRef, from_outline: bool, config: AgentConfig) -> float:
     if ref.relation is not Relation.NEAR:
-        return config.distance_m
-    return config.near_outline_distance_m if from_outline else config.near_distance_m
+        return config.solver.distance_m
+    return config.solver.near_outline_distance_m if from_outline else config.solver.near_distance_m
 
 
 def _ablate(c: Constraint, ablation: Ablation) -> Constraint:

@@ -9,8 +9,8 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from gcvln.config import AgentConfig
-from gcvln.mapping.objects import ObjectMap, ObjectParams
-from gcvln.mapping.occupancy import OccupancyGrid, OccupancyParams
+from gcvln.mapping.objects import ObjectMap, ObjectMapConfig
+from gcvln.mapping.occupancy import OccupancyConfig, OccupancyGrid
 from gcvln.mapping.projection import backproject_image
 from gcvln.types import Detection, RgbdFrame, RobotSpec
 
@@ -18,11 +18,11 @@ log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
-class MapParams:
+class MapConfig:
     """Everything the map needs; build it with `from_config` from the agent config and robot."""
 
-    occupancy: OccupancyParams = field(default_factory=OccupancyParams)
-    objects: ObjectParams = field(default_factory=ObjectParams)
+    occupancy: OccupancyConfig = field(default_factory=OccupancyConfig)
+    objects: ObjectMapConfig = field(default_factory=ObjectMapConfig)
     robot_radius_m: float = 0.37
     depth_stride: int = 0  # 0: chosen from the image width, see BevMap.depth_stride
     occupancy_columns: int = 160
@@ -32,20 +32,20 @@ class MapParams:
     min_sightings: int = 2
 
     @classmethod
-    def from_config(cls, config: AgentConfig, robot: RobotSpec, **overrides: object) -> MapParams:
+    def from_config(cls, config: AgentConfig, robot: RobotSpec, **overrides: object) -> MapConfig:
         occ = replace(
-            OccupancyParams(),
-            cell_m=config.map_cell_m,
-            obstacle_min_height_m=config.obstacle_min_height_m,
+            OccupancyConfig(),
+            cell_m=config.perception.map_cell_m,
+            obstacle_min_height_m=config.perception.obstacle_min_height_m,
             obstacle_max_height_m=robot.full_height_m,
-            max_range_m=config.perception_range_m,
+            max_range_m=config.perception.perception_range_m,
         )
         base = cls(
             occupancy=occ,
-            objects=replace(ObjectParams(), voxel_m=config.map_cell_m),
+            objects=replace(ObjectMapConfig(), voxel_m=config.perception.map_cell_m),
             robot_radius_m=robot.footprint_radius_m,
-            detection_min_score=config.detection_min_score,
-            min_sightings=config.min_sightings,
+            detection_min_score=config.perception.detection_min_score,
+            min_sightings=config.perception.min_sightings,
         )
         return replace(base, **overrides)  # type: ignore[arg-type]
 
@@ -53,8 +53,8 @@ class MapParams:
 class BevMap:
     """Bird's-eye occupancy grid plus object instances, in the odom frame."""
 
-    def __init__(self, params: MapParams | None = None) -> None:
-        self.params = params or MapParams()
+    def __init__(self, params: MapConfig | None = None) -> None:
+        self.params = params or MapConfig()
         self.grid = OccupancyGrid(self.params.occupancy)
         self.objects = ObjectMap(self.params.objects, self.params.min_sightings)
         self.frames_integrated = 0

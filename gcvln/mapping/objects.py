@@ -41,7 +41,7 @@ def keys_to_xyz(keys: npt.NDArray[np.int64], voxel_m: float) -> FloatArray:
 
 
 @dataclass(frozen=True)
-class ObjectParams:
+class ObjectMapConfig:
     """Fusion settings: voxel size and overlap thresholds (fractions of the smaller voxel set)."""
 
     voxel_m: float = 0.05
@@ -168,8 +168,8 @@ LabelPredicate = Callable[[str], bool]
 class ObjectMap:
     """Object instances fused across frames; query them by label and region."""
 
-    def __init__(self, params: ObjectParams | None = None, min_sightings: int = 2) -> None:
-        self.params = params or ObjectParams()
+    def __init__(self, params: ObjectMapConfig | None = None, min_sightings: int = 2) -> None:
+        self.params = params or ObjectMapConfig()
         self.min_sightings = min_sightings
         self._instances: dict[int, ObjectInstance] = {}
         self._next_id = 0

@@ -22,7 +22,7 @@ BoolArray = npt.NDArray[np.bool_]
 
 
 @dataclass(frozen=True)
-class OccupancyParams:
+class OccupancyConfig:
     """How depth points become cells. Heights in metres above the floor; log-odds are unitless."""
 
     cell_m: float = 0.05
@@ -42,8 +42,8 @@ class OccupancyParams:
 class OccupancyGrid:
     """Occupied / free / unknown cells, an explored mask and the robot-inflated obstacles."""
 
-    def __init__(self, params: OccupancyParams | None = None) -> None:
-        self.params = params or OccupancyParams()
+    def __init__(self, params: OccupancyConfig | None = None) -> None:
+        self.params = params or OccupancyConfig()
         self.frame = GridFrame((0.0, 0.0), self.params.cell_m, (0, 0))
         self._logodds = np.zeros((0, 0), dtype=np.float32)
         self._observed = np.zeros((0, 0), dtype=bool)
@@ -56,14 +56,14 @@ class OccupancyGrid:
         frame: GridFrame,
         occupied: BoolArray,
         explored: BoolArray | None = None,
-        params: OccupancyParams | None = None,
+        params: OccupancyConfig | None = None,
     ) -> OccupancyGrid:
         """A grid with known cells: `occupied` ones, the rest of `explored` (default all) free."""
         if occupied.shape != frame.shape:
             raise ValueError(
                 f"occupied mask {occupied.shape} does not match the grid {frame.shape}"
             )
-        grid = cls(params or OccupancyParams(cell_m=frame.cell_m))
+        grid = cls(params or OccupancyConfig(cell_m=frame.cell_m))
         p = grid.params
         grid.frame = frame
         seen = np.ones(frame.shape, dtype=bool) if explored is None else explored.copy()

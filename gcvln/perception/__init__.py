@@ -11,8 +11,8 @@ __all__ = ["LexicalMatcher", "make_label_matcher"]
 
 
 def make_label_matcher(config: AgentConfig) -> LabelMatcher:
-    """The matcher named by config.label_matcher: lexical | embedding | hybrid."""
-    name = config.label_matcher
+    """The matcher named by config.perception.label_matcher: lexical | embedding | hybrid."""
+    name = config.perception.label_matcher
     if name == "lexical":
         return LexicalMatcher()
     if name in ("embedding", "hybrid"):

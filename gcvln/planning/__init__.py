@@ -1,18 +1,17 @@
 """Local motion: Fast Marching planning, geodesic distances, a path follower and a navigator."""
 
 from gcvln.planning.fmm import ArrivalField, FmmPlanner, Plan, arrival_field, descend
-from gcvln.planning.follower import FollowerParams, PathFollower
+from gcvln.planning.follower import FollowerConfig, PathFollower
 from gcvln.planning.geodesic import geodesic_distance, shortest_path
-from gcvln.planning.navigator import LocalNavigator, NavigatorParams, NavStatus, NavStep
+from gcvln.planning.navigator import LocalNavigator, NavStatus, NavStep
 
 __all__ = [
     "ArrivalField",
     "FmmPlanner",
-    "FollowerParams",
+    "FollowerConfig",
     "LocalNavigator",
     "NavStatus",
     "NavStep",
-    "NavigatorParams",
     "PathFollower",
     "Plan",
     "arrival_field",

@@ -18,7 +18,7 @@ from gcvln.types import FloatArray, Pose2D, RobotSpec, Twist, wrap_angle
 
 
 @dataclass(frozen=True)
-class FollowerParams:
+class FollowerConfig:
     """Tuning of the follower (metres, seconds, radians)."""
 
     lookahead_m: float = 0.6
@@ -26,7 +26,8 @@ class FollowerParams:
     heading_gain: float = 2.0
     rotate_in_place_rad: float = 0.9  # differential base: turn first above this heading error
     max_strafe_error_rad: float = 1.2  # holonomic: above this error, slow to a crawl while turning
-    speed_fraction: float = 1.0  # of the robot's top speed
+    speed_fraction: float = 1.0  # of the top speed
+    max_linear_speed_m_s: float | None = None  # a top speed below the robot's (None: the robot's)
     max_dt_s: float = 0.25
 
 
@@ -40,9 +41,9 @@ def _limit(value: float, previous: float, max_delta: float) -> float:
 class PathFollower:
     """Pure-pursuit follower with speed, acceleration and goal-approach limits."""
 
-    def __init__(self, robot: RobotSpec, params: FollowerParams | None = None) -> None:
+    def __init__(self, robot: RobotSpec, params: FollowerConfig | None = None) -> None:
         self.robot = robot
-        self.params = params or FollowerParams()
+        self.params = params or FollowerConfig()
         self._last = Twist()
         self._last_stamp_s: float | None = None
         self._progress = 0
@@ -56,6 +57,13 @@ class PathFollower:
         self._last = Twist()
         self._last_stamp_s = None
         self._progress = 0
+
+    @property
+    def top_speed_m_s(self) -> float:
+        """The linear speed limit: the robot's, or the config's cap when lower."""
+        cap = self.params.max_linear_speed_m_s
+        limit = self.robot.max_linear_speed_m_s
+        return limit if cap is None else min(limit, cap)
 
     @property
     def last_command(self) -> Twist:
@@ -124,7 +132,7 @@ class PathFollower:
         v_stop = math.sqrt(
             2.0 * r.max_linear_accel_m_s2 * max(remaining - 0.5 * p.goal_tolerance_m, 0.0)
         )
-        v = min(r.max_linear_speed_m_s * p.speed_fraction, v_stop + 0.05)
+        v = min(self.top_speed_m_s * p.speed_fraction, v_stop + 0.05)
         wz = p.heading_gain * heading_err
         dist = math.hypot(bx, by)
         if r.holonomic:
@@ -143,7 +151,7 @@ class PathFollower:
         """Clamp to the speed limits, then to the acceleration limits since the last command."""
         r = self.robot
         speed = math.hypot(want.vx, want.vy)
-        scale = min(1.0, r.max_linear_speed_m_s / speed) if speed > 1e-12 else 1.0
+        scale = min(1.0, self.top_speed_m_s / speed) if speed > 1e-12 else 1.0
         vx, vy = want.vx * scale, want.vy * scale
         wz = min(max(want.wz, -r.max_angular_speed_rad_s), r.max_angular_speed_rad_s)
         if self._last_stamp_s is not None:

@@ -15,10 +15,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gcvln.config import AgentConfig
+from gcvln.config import NavigatorConfig
 from gcvln.mapping.occupancy import OccupancyGrid
 from gcvln.planning.fmm import FmmPlanner, Plan
-from gcvln.planning.follower import FollowerParams, PathFollower
+from gcvln.planning.follower import FollowerConfig, PathFollower
 from gcvln.types import Pose2D, RobotSpec, Twist
 
 log = logging.getLogger(__name__)
@@ -43,45 +43,26 @@ class NavStep:
     plan: Plan | None
 
 
-@dataclass(frozen=True)
-class NavigatorParams:
-    """Replanning, stuck detection and recovery settings (seconds, metres, radians)."""
-
-    replan_period_s: float = 1.0
-    stuck_timeout_s: float = 6.0
-    stuck_distance_m: float = 0.1
-    stuck_rotation_rad: float = 0.3
-    backoff_s: float = 1.5
-    backoff_speed_m_s: float = 0.15
-    rotate_s: float = 2.0
-    max_recoveries: int = 3
-    deviation_replan_m: float = 0.6
-    blocked_lookahead_m: float = 2.0
-    clear_footprint_fraction: float = 0.8  # mark this much of the footprint free under the robot
-    clearance_m: float = 0.3  # paths keep this far beyond the inflation when there is room
-
-    @classmethod
-    def from_config(cls, config: AgentConfig) -> NavigatorParams:
-        return cls(replan_period_s=config.replan_period_s, stuck_timeout_s=config.stuck_timeout_s)
-
-
 class LocalNavigator:
     """Drives to one goal at a time over an `OccupancyGrid` that keeps changing."""
 
     def __init__(
         self,
         robot: RobotSpec,
-        config: AgentConfig | None = None,
-        params: NavigatorParams | None = None,
-        follower: FollowerParams | None = None,
+        config: NavigatorConfig | None = None,
+        follower: FollowerConfig | None = None,
     ) -> None:
-        cfg = config or AgentConfig()
+        """config: the agent's navigator group; follower: the path follower's tuning (default:
+        goal tolerance and speed cap from the config)."""
         self.robot = robot
-        self.params = params or NavigatorParams.from_config(cfg)
-        fp = follower or FollowerParams(goal_tolerance_m=cfg.waypoint_tolerance_m)
+        self.params = config or NavigatorConfig()
+        fp = follower or FollowerConfig(
+            goal_tolerance_m=self.params.waypoint_tolerance_m,
+            max_linear_speed_m_s=self.params.max_linear_speed_m_s,
+        )
         self.follower = PathFollower(robot, fp)
         self.planner = FmmPlanner(
-            unknown_cell_cost=cfg.unknown_cell_cost, clearance_m=self.params.clearance_m
+            unknown_cell_cost=self.params.unknown_cell_cost, clearance_m=self.params.clearance_m
         )
         self.goal_xy: tuple[float, float] | None = None
         self.plan: Plan | None = None

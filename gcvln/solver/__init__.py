@@ -16,20 +16,21 @@ from gcvln.solver.slsqp import SlsqpSolver
 
 SOLVERS: dict[str, Callable[[AgentConfig], WaypointSolver]] = {
     "slsqp": lambda config: SlsqpSolver(),
-    "raster": lambda config: RasterSolver(config.solver_coarse_factor),
+    "raster": lambda config: RasterSolver(config.solver.coarse_factor),
 }
-"""config.solver -> factory taking the config. A new solver is one entry."""
+"""config.solver.method -> factory taking the config. A new solver is one entry."""
 
 
 def make_waypoint_solver(config: AgentConfig) -> WaypointSolver:
-    """The solver config.solver names; the random_solver ablation overrides it."""
+    """The solver config.solver.method names; the random_solver ablation overrides it."""
     if config.ablation is Ablation.RANDOM_SOLVER:
         return RandomFeasibleSolver()
     try:
-        factory = SOLVERS[config.solver]
+        factory = SOLVERS[config.solver.method]
     except KeyError:
         raise ConfigError(
-            f"agent parameter 'solver': '{config.solver}' is not one of {', '.join(SOLVERS)}"
+            f"agent parameter 'solver.method' (flat: solver): '{config.solver.method}' is not "
+            f"one of {', '.join(SOLVERS)}"
         ) from None
     return factory(config)
 
@@ -54,9 +55,9 @@ def solve_waypoint(
     rng_seed: int | None = None,
     clearance: ClearanceField | None = None,
 ) -> list[WaypointSolution]:
-    """Up to config.max_solutions solutions of P1, best first; [] when infeasible. The objective
-    is shaped as config says (gcvln.solver.shaping), measured from origin_xy; with a clearance
-    field, open space counts (the last waypoint)."""
+    """Up to config.solver.max_solutions solutions of P1, best first; [] when infeasible. The
+    objective is shaped as config says (gcvln.solver.shaping), measured from origin_xy; with a
+    clearance field, open space counts (the last waypoint)."""
     shaped = shape_objective(constraints, origin_xy, config, clearance)
     problem = waypoint_problem(shaped, origin_xy, config, reachable, rng_seed)
     return (solver or make_waypoint_solver(config)).solve(problem)

@@ -103,7 +103,7 @@ def solve_object(
     count_from_xy: XY | None = None,
     sight: ClearanceField | None = None,
 ) -> list[ObjectSolution]:
-    """Up to config.max_solutions object solutions, best first; [] when none qualifies.
+    """Up to config.solver.max_solutions object solutions, best first; [] when none qualifies.
 
     name: the node's object name ("door"); origin_xy: the stage's start (the search parent);
     direction_rad: the stage's direction, None when unknown; matcher: a LabelMatcher, a
@@ -121,7 +121,7 @@ def solve_object(
     xy = np.asarray([c.xy for c in pool], dtype=float).reshape(-1, 2)
     ox, oy = origin_xy
     offset = xy - np.asarray([ox, oy])
-    ok = _range_m(pool, offset, origin_xy) <= config.r_max_m
+    ok = _range_m(pool, offset, origin_xy) <= config.solver.r_max_m
     score = np.zeros(len(pool))
     for c in constraints:
         ok &= c.satisfied(xy)
@@ -156,7 +156,7 @@ def solve_object(
         ranked = ([nth] if ok[nth] else []) + [i for i in ranked if i != nth]
     return [
         ObjectSolution(pool[i], float(score[i]), float(alignment[i]))
-        for i in ranked[: config.max_solutions]
+        for i in ranked[: config.solver.max_solutions]
     ]
 
 
@@ -196,7 +196,7 @@ def _ordinal_pool(
 ) -> tuple[np.ndarray, np.ndarray]:
     """The indices an ordinal counts and the key they are counted by (ascending)."""
     if travel_rad is None:
-        in_range = np.hypot(offset[:, 0], offset[:, 1]) <= config.r_max_m
+        in_range = np.hypot(offset[:, 0], offset[:, 1]) <= config.solver.r_max_m
         return np.flatnonzero(in_range), along
     fx, fy = count_from_xy if count_from_xy is not None else (0.0, 0.0)
     rel = xy - np.asarray([fx, fy]) if count_from_xy is not None else offset

@@ -66,12 +66,12 @@ class WaypointProblem:
         return cls(
             constraints=tuple(constraints),
             origin_xy=(float(origin_xy[0]), float(origin_xy[1])),
-            r_max_m=config.r_max_m,
-            max_solutions=config.max_solutions,
-            exclusion_radius_m=config.exclusion_radius_m,
+            r_max_m=config.solver.r_max_m,
+            max_solutions=config.solver.max_solutions,
+            exclusion_radius_m=config.solver.exclusion_radius_m,
             reachable=reachable,
-            grid_m=config.solver_grid_m,
-            seeds=config.solver_seeds,
+            grid_m=config.solver.grid_m,
+            seeds=config.solver.seeds,
             rng_seed=config.seed if rng_seed is None else rng_seed,
         )
 

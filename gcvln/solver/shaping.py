@@ -97,24 +97,28 @@ def shape_objective(
     clearance: ClearanceField | None = None,
 ) -> tuple[BoundConstraint, ...]:
     """The constraints of one waypoint with the objective shaped as the module says; unchanged
-    when config.objective_shaping is off. origin_xy: where the drive starts (map frame);
+    when config.solver.objective_shaping is off. origin_xy: where the drive starts (map frame);
     clearance: the map's clearance field when open space should count (the last waypoint)."""
-    if not config.objective_shaping:
+    if not config.solver.objective_shaping:
         return tuple(constraints)
     objects_constrain = any(c.spec.role is EdgeRole.OBJECT and c.terms for c in constraints)
-    weight = min(max(config.waypoint_angle_weight_with_objects, 0.0), 1.0)
+    weight = min(max(config.solver.waypoint_angle_weight_with_objects, 0.0), 1.0)
     out = []
     tie_done = False
     for c in constraints:
         terms = list(c.terms)
         if c.spec.role is EdgeRole.WAYPOINT and objects_constrain and weight < 1.0:
             terms = [ScaledTerm(t, weight) if isinstance(t, AngleTerm) else t for t in terms]
-        if config.tie_break_per_m > 0.0 and terms and not tie_done:
-            reach = config.r_max_m + 1.0  # positive on the whole r_max disc
-            terms.append(ShorterDriveTerm(origin_xy, reach, config.tie_break_per_m))
-            if clearance is not None and config.final_open_space_per_m > 0.0:
+        if config.solver.tie_break_per_m > 0.0 and terms and not tie_done:
+            reach = config.solver.r_max_m + 1.0  # positive on the whole r_max disc
+            terms.append(ShorterDriveTerm(origin_xy, reach, config.solver.tie_break_per_m))
+            if clearance is not None and config.solver.final_open_space_per_m > 0.0:
                 terms.append(
-                    OpenSpaceTerm(clearance, config.final_open_space_per_m, config.open_space_cap_m)
+                    OpenSpaceTerm(
+                        clearance,
+                        config.solver.final_open_space_per_m,
+                        config.solver.open_space_cap_m,
+                    )
                 )
             tie_done = True
         out.append(BoundConstraint(c.spec, tuple(terms)))

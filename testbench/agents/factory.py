@@ -76,7 +76,7 @@ def perceiving_agent(
     """GcvlnAgent (kind 'gcvln') or LandmarkAgent ('landmark') over `detector`, with no ground
     truth: the instruction, the config (the scenario's ablation applied unless agent.params
     names one), the robot's spec, the label matcher (default: the config's), the budget
-    (config.budget_fraction of the scenario's limits) and the detector's closed vocabulary
+    (config.budget.fraction of the scenario's limits) and the detector's closed vocabulary
     `known_labels` (None for an open-vocabulary detector). `where` prefixes error messages
     ("on the robot"). BadInputError (exit 2) when the agent cannot be built."""
     from gcvln.agent import Budget, GcvlnAgent, LandmarkAgent
@@ -90,7 +90,7 @@ def perceiving_agent(
     try:
         matcher = matcher or make_label_matcher(config)
         budget = Budget.from_limits(
-            scenario.limits.time_s, scenario.limits.distance_m, config.budget_fraction
+            scenario.limits.time_s, scenario.limits.distance_m, config.budget.fraction
         )
         if kind == "landmark":
             return LandmarkAgent(

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from gcvln.geometry.grid import GridFrame
-from gcvln.mapping import BevMap, MapParams
+from gcvln.mapping import BevMap, MapConfig
 from gcvln.mapping.synthetic import Box, camera_pose, render
 from gcvln.planning import FmmPlanner, geodesic_distance
 from gcvln.types import CameraIntrinsics, Detection, RgbdFrame
@@ -81,7 +81,7 @@ def _timed(fn: Callable[[], object]) -> tuple[float, float]:
 def map_update_times_ms(width: int, height: int, repeats: int) -> tuple[float, float]:
     """Median (wall ms, CPU ms) of one frame folded into the map."""
     frames = _frames(width, height, 16)
-    m = BevMap(MapParams())
+    m = BevMap(MapConfig())
     for f, d in frames[:10]:
         m.update(f, d)
     wall, cpu = [], []

@@ -129,11 +129,11 @@ def measure(quick: bool) -> dict[str, Any]:
     lookup = _predicate(frame, reachable)
     problems = _problems(24 if quick else 120, seed=7)
     solvers: dict[str, WaypointSolver] = {
-        "raster": RasterSolver(config.solver_coarse_factor),
+        "raster": RasterSolver(config.solver.coarse_factor),
         "raster_exhaustive": RasterSolver(coarse_factor=1),
         "slsqp": SlsqpSolver(),
     }
-    one_seed = AgentConfig(solver_seeds=1)
+    one_seed = AgentConfig().with_params(solver_seeds=1)
     figures: dict[str, Any] = {}
     results = {}
     for name, solver in solvers.items():
@@ -143,12 +143,12 @@ def measure(quick: bool) -> dict[str, Any]:
         figures[f"solver_{name}_ms_median"] = round(statistics.median(times), 3)
         figures[f"solver_{name}_ms_p95"] = round(_p95(times), 3)
         figures[f"solver_{name}_solved_fraction"] = round(solved / len(problems), 3)
-    # SLSQP's floor: one local solve per round instead of config.solver_seeds.
+    # SLSQP's floor: one local solve per round instead of config.solver.seeds.
     times, best, _ = _time(SlsqpSolver(), problems, lookup, one_seed)
     figures["solver_slsqp_1seed_ms_median"] = round(statistics.median(times), 3)
     figures["solver_slsqp_1seed_ms_p95"] = round(_p95(times), 3)
     results["slsqp_1seed"] = best
-    figures["solver_slsqp_seeds"] = config.solver_seeds
+    figures["solver_slsqp_seeds"] = config.solver.seeds
     # How much objective the coarse-to-fine raster and SLSQP give up against the exhaustive
     # lattice search (positive: worse), mean over problems all three solved.
     ref = np.array(results["raster_exhaustive"])
@@ -159,7 +159,7 @@ def measure(quick: bool) -> dict[str, Any]:
         figures[f"solver_{name}_objective_gap_mean"] = (
             round(float(gap.mean()), 5) if ok.any() else None
         )
-    default = config.solver
+    default = config.solver.method
     figures["solver_default"] = default
     figures["solver_ms_median"] = figures[f"solver_{default}_ms_median"]
     figures["solver_ms_p95"] = figures[f"solver_{default}_ms_p95"]

@@ -166,7 +166,7 @@ def _draw_regions(ax: Axes, result: PlanResult, extent: tuple[float, float, floa
             if not c.terms:
                 continue
             ok = np.hypot(pts[:, 0] - parent[0], pts[:, 1] - parent[1]) <= (
-                result.tree.config.r_max_m
+                result.tree.config.solver.r_max_m
             )
             ok[ok] = c.satisfied(pts[ok])
             mask = ok.reshape(gx.shape).astype(float)

@@ -21,7 +21,6 @@ from typing import Any
 
 from gcvln.agent.events import EventLog
 from gcvln.agent.node_solver import NodeSolver, Outcome, unlocatable_nodes
-from gcvln.agent.rooms import ROOM_MARGIN_M
 from gcvln.config import AgentConfig
 from gcvln.graph import (
     BoundConstraint,
@@ -115,7 +114,7 @@ def plan_scenario(
     if truth.snap(start) is None:
         raise BadInputError(f"the start {start} is not in free space on the ground-truth grid")
     yaw = math.radians(float(scenario.robot.start.yaw))
-    view = KnownMapView(truth, object_candidates(scenario.layout()), match, ROOM_MARGIN_M)
+    view = KnownMapView(truth, object_candidates(scenario.layout()), match, cfg.rooms.margin_m)
 
     k = build_graph_constraint(graph, cfg)
     order = sort_graph_constraint(k)

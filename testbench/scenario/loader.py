@@ -126,7 +126,7 @@ def check_scenario(scenario: Scenario, source: Source) -> list[Issue]:
         try:
             AgentConfig().with_params({name: value})
         except ConfigError as exc:
-            add(("agent", "params", name), str(exc))
+            add(("agent", "params", *(exc.key or (name,))), str(exc))
     world = scenario.world
     if world is None:
         return issues

@@ -40,7 +40,7 @@ def test_scan_turns_full_circle_in_place_before_solving() -> None:
     # The scan happens in place.
     n_scan = int(done[0]["t_s"] * 20)
     assert max(math.hypot(p.x, p.y) for p in ep.poses[:n_scan]) < 0.05
-    assert agent.perception.map.frames_integrated >= agent.config.scan_views
+    assert agent.perception.map.frames_integrated >= agent.config.scan.views
 
 
 def test_reaches_the_sofa_and_stops() -> None:

@@ -13,7 +13,6 @@ from pathlib import Path
 import pytest
 
 from gcvln.agent import GcvlnAgent
-from gcvln.agent.rooms import ROOM_MARGIN_M
 from gcvln.instruction import make_decomposer
 from gcvln.perception import make_label_matcher
 from gcvln.tree import Done, NavigationTree
@@ -47,8 +46,9 @@ def test_the_agent_on_a_known_map_solves_what_the_plan_shows(path: Path) -> None
 
     matcher = make_label_matcher(config)
     view = KnownMapView(
-        scenario.ground_truth(), object_candidates(scenario.layout()), matcher, ROOM_MARGIN_M
-    )
+        scenario.ground_truth(), object_candidates(scenario.layout()), matcher,
+        config.rooms.margin_m,
+    )  # fmt: skip
     agent = GcvlnAgent(
         scenario.instruction, scenario.robot_model().spec(), _Blind(), config, matcher,
         graph=graph, known_labels=view.labels, map_view=view,

@@ -49,7 +49,7 @@ class GridView:
         return list(self.objects)
 
     def room_extent(self, name: str) -> RoomExtent | None:
-        return room_region(name, self.objects, lambda a, b: a == b)
+        return room_region(name, self.objects, lambda a, b: a == b, 2.5)
 
 
 def node_solver(

@@ -59,7 +59,7 @@ def test_near_waypoint_stays_on_the_objects_side_of_a_wall() -> None:
     view = GridView(FRAME, occupied)
 
     def solve(los: bool) -> tuple[float, float]:
-        c = AgentConfig(object_line_of_sight=los)
+        c = AgentConfig().with_params(object_line_of_sight=los)
         solver = node_solver(k, c, view, radius_m=0.2)
         bound = solver.bind_waypoint("w1", coords, {"o1.1": STAIRS})
         got = solver.p1(bound, coords["w0"], 2, False, coords["w0"])

@@ -112,7 +112,7 @@ def test_last_waypoint_prefers_open_space_beside_an_object() -> None:
         return inflated(points) > 0.35
 
     # A bare tie-break toward the shorter drive: the two stops are 1 m apart in drive length.
-    cfg = AgentConfig(tie_break_per_m=0.01)
+    cfg = AgentConfig().with_params(tie_break_per_m=0.01)
     plain = solve_waypoint(bound, (3.0, 0.3), cfg, reachable)
     open_space = solve_waypoint(bound, (3.0, 0.3), cfg, reachable, clearance=inflated)
     assert plain and open_space

@@ -65,7 +65,7 @@ def test_an_object_out_of_range_is_explored_toward() -> None:
     point explored toward the stage's direction; w2 next to it is still within r_max of its
     stage's start, where P1's range is measured from."""
     far_sofa = ObjectCandidate((7.0, 6.2), "sofa", 0.9, 1, "far")
-    cfg = AgentConfig(r_max_m=4.0)
+    cfg = AgentConfig().with_params(r_max_m=4.0)
     done, decisions = _drive(cfg, [DOOR, far_sofa], G)
     explored = [i for i, d in enumerate(decisions) if isinstance(d, Advance) and d.exploration]
     found = [i for i, d in enumerate(decisions) if isinstance(d, Advance) and d.node.node == "o2.1"
@@ -77,12 +77,14 @@ def test_an_object_out_of_range_is_explored_toward() -> None:
 
 
 def test_a_missing_object_backtracks_then_ends_exhausted() -> None:
-    done, decisions = _drive(AgentConfig(exploration_branches=0), [DOOR], G)
+    done, decisions = _drive(AgentConfig().with_params(exploration_branches=0), [DOOR], G)
     assert done.reason == "exhausted"
     assert any(isinstance(d, Backtrack) for d in decisions)
     # With no_backtracking the same dead end ends the search at once.
     done2, decisions2 = _drive(
-        AgentConfig(exploration_branches=0, ablation=Ablation.NO_BACKTRACKING), [DOOR], G
+        AgentConfig(ablation=Ablation.NO_BACKTRACKING).with_params(exploration_branches=0),
+        [DOOR],
+        G,
     )
     assert done2.reason == "exhausted" and not any(isinstance(d, Backtrack) for d in decisions2)
     assert len(decisions2) < len(decisions)

@@ -42,7 +42,7 @@ def _feasible(constraints: list[BoundConstraint] | tuple[BoundConstraint, ...]) 
 def test_shaping_keeps_the_feasible_set_exactly() -> None:
     raw = _stop_next_to_sofa()
     shaped = shape_objective(raw, ORIGIN, AgentConfig())
-    inside = np.hypot(*_lattice().T) <= AgentConfig().r_max_m
+    inside = np.hypot(*_lattice().T) <= AgentConfig().solver.r_max_m
     assert np.array_equal(_feasible(raw) & inside, _feasible(shaped) & inside)
     assert (_feasible(raw) & inside).sum() > 50
 
@@ -50,7 +50,9 @@ def test_shaping_keeps_the_feasible_set_exactly() -> None:
 def test_shaped_optimum_stays_by_the_object_the_plain_one_runs_to_the_edge() -> None:
     raw = _stop_next_to_sofa()
     sofa = (0.5, 3.0)
-    plain = solve_waypoint(raw, ORIGIN, AgentConfig(objective_shaping=False), solver=RasterSolver())
+    plain = solve_waypoint(
+        raw, ORIGIN, AgentConfig().with_params(objective_shaping=False), solver=RasterSolver()
+    )
     shaped = solve_waypoint(raw, ORIGIN, AgentConfig(), solver=RasterSolver())
     # Plain P1: the type 1 term grows along the heading and drags the point off the ring's
     # optimum, beyond the sofa; shaped: the ring's own optimum, d = 1.5 m from the sofa.
@@ -61,7 +63,7 @@ def test_shaped_optimum_stays_by_the_object_the_plain_one_runs_to_the_edge() -> 
 
 def test_switch_off_is_the_papers_objective() -> None:
     raw = _stop_next_to_sofa()
-    off = AgentConfig(objective_shaping=False)
+    off = AgentConfig().with_params(objective_shaping=False)
     assert shape_objective(raw, ORIGIN, off) == tuple(raw)
     problem = waypoint_problem(raw, ORIGIN, off)
     best = solve_waypoint(raw, ORIGIN, off, solver=RasterSolver())[0]
@@ -69,8 +71,10 @@ def test_switch_off_is_the_papers_objective() -> None:
 
 
 def test_bool_switch_from_scenario_params() -> None:
-    assert AgentConfig().with_params({"objective_shaping": "false"}).objective_shaping is False
-    assert AgentConfig().with_params({"objective_shaping": True}).objective_shaping is True
+    assert (
+        AgentConfig().with_params({"objective_shaping": "false"}).solver.objective_shaping is False
+    )
+    assert AgentConfig().with_params({"objective_shaping": True}).solver.objective_shaping is True
 
 
 def test_into_a_room_is_type_5_around_it_unless_switched_off() -> None:
@@ -79,6 +83,6 @@ def test_into_a_room_is_type_5_around_it_unless_switched_off() -> None:
 
     g = make_decomposer("rules").decompose("Walk into the kitchen and stop by the fridge.")
     for flag, expected in ((True, ConstraintType.DISTANCE), (False, ConstraintType.THROUGH)):
-        k = build_graph_constraint(g, AgentConfig(room_through_as_near=flag))
+        k = build_graph_constraint(g, AgentConfig().with_params(room_through_as_near=flag))
         room = [c for c in k.constraints if c.child == "w1" and c.role is EdgeRole.OBJECT]
         assert [c.ctype for c in room] == [expected]

@@ -48,14 +48,14 @@ def _check_solutions(
     cfg: AgentConfig = CFG,
     ordered: bool = True,
 ) -> None:
-    assert 0 < len(sols) <= cfg.max_solutions
+    assert 0 < len(sols) <= cfg.solver.max_solutions
     pts = np.array([s.xy for s in sols])
     for c in constraints:
         assert np.all(c.min(pts) >= -1e-6)
-    assert np.all(np.hypot(*(pts - np.array(origin)).T) <= cfg.r_max_m + 1e-6)
+    assert np.all(np.hypot(*(pts - np.array(origin)).T) <= cfg.solver.r_max_m + 1e-6)
     for i in range(len(sols)):
         for j in range(i):
-            assert math.dist(sols[i].xy, sols[j].xy) >= cfg.exclusion_radius_m - 1e-6
+            assert math.dist(sols[i].xy, sols[j].xy) >= cfg.solver.exclusion_radius_m - 1e-6
     objective = [s.objective for s in sols]
     expected = np.sum([c.sum(pts) for c in constraints], axis=0)
     assert objective == pytest.approx(expected.tolist())
@@ -80,7 +80,7 @@ def test_raster_and_slsqp_agree_on_the_optimum() -> None:
     raster, slsqp = RasterSolver().solve(p)[0], SlsqpSolver().solve(p)[0]
     # The continuous optimum is at least as good as the lattice one and within a cell of it.
     assert slsqp.objective >= raster.objective - 1e-9
-    assert math.dist(raster.xy, slsqp.xy) < 2 * CFG.solver_grid_m
+    assert math.dist(raster.xy, slsqp.xy) < 2 * CFG.solver.grid_m
 
 
 @pytest.mark.parametrize("solver", SOLVERS, ids=lambda s: f"{s.name}")
@@ -187,13 +187,17 @@ def test_random_solver_is_feasible_but_not_the_maximiser() -> None:
 def test_solver_choice_and_bad_name() -> None:
     from gcvln.errors import ConfigError
 
-    assert isinstance(make_waypoint_solver(AgentConfig(solver="slsqp")), SlsqpSolver)
-    assert isinstance(make_waypoint_solver(AgentConfig(solver="raster")), RasterSolver)
-    exhaustive = make_waypoint_solver(AgentConfig(solver_coarse_factor=1))
+    assert isinstance(make_waypoint_solver(AgentConfig().with_params(solver="slsqp")), SlsqpSolver)
+    assert isinstance(
+        make_waypoint_solver(AgentConfig().with_params(solver="raster")), RasterSolver
+    )
+    exhaustive = make_waypoint_solver(AgentConfig().with_params(solver_coarse_factor=1))
     assert isinstance(exhaustive, RasterSolver) and exhaustive.coarse_factor == 1
     with pytest.raises(ConfigError, match="not one of"):
-        make_waypoint_solver(AgentConfig(solver="magic"))
-    sols = solve_waypoint(_through_problem(), (0.0, 0.0), AgentConfig(max_solutions=2))
+        make_waypoint_solver(AgentConfig().with_params(solver="magic"))
+    sols = solve_waypoint(
+        _through_problem(), (0.0, 0.0), AgentConfig().with_params(max_solutions=2)
+    )
     assert len(sols) == 2
 
 

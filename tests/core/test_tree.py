@@ -12,7 +12,9 @@ ORDER = ["w0", "o1.1", "w1", "w2", "w3"]
 
 
 def _tree(**cfg: object) -> NavigationTree:
-    return NavigationTree(ORDER, lambda n: n.startswith("w"), (0.0, 0.0), AgentConfig(**cfg))  # type: ignore[arg-type]
+    return NavigationTree(
+        ORDER, lambda n: n.startswith("w"), (0.0, 0.0), AgentConfig().with_params(cfg)
+    )
 
 
 def _solve(tree: NavigationTree, *xys: tuple[float, float], frontiers=()) -> None:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from gcvln.mapping import BevMap, MapParams
+from gcvln.mapping import BevMap, MapConfig
 from gcvln.mapping.objects import Region
 from gcvln.mapping.synthetic import Box, camera_pose, render
 from gcvln.types import CameraIntrinsics, Detection, RgbdFrame
@@ -51,7 +51,7 @@ def test_instances_fuse_across_frames_with_true_geometry() -> None:
 
 
 def test_one_frame_false_positive_is_not_returned() -> None:
-    m = BevMap(MapParams(min_sightings=2))
+    m = BevMap(MapConfig(min_sightings=2))
     f = render([SOFA, CHAIR, WALL], camera_pose(0, 0, 0.88, 0.0), INTR)
     ghost = np.zeros(f.depth_m.shape, dtype=bool)
     ghost[60:90, 20:50] = True  # a patch of wall, once

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from gcvln.mapping import BevMap, MapParams
+from gcvln.mapping import BevMap, MapConfig
 from gcvln.mapping.metrics import dilate, tolerant_iou
 from gcvln.mapping.occupancy import OccupancyGrid
 from gcvln.mapping.synthetic import Box, camera_pose, occupancy_truth, render
@@ -51,7 +51,7 @@ def test_box_heights_and_iou() -> None:
     rug = Box((1.6, -1.5, 0.0), (2.6, -0.5, 0.02), 3)  # below obstacle height
     shelf = Box((2.0, -0.3, 1.2), (2.4, 0.2, 1.5), 4)  # above the robot
     boxes = [WALL, box, rug, shelf]
-    m = BevMap(MapParams())
+    m = BevMap(MapConfig())
     for yaw in np.radians([-20.0, 0.0, 20.0]):
         m.update(render(boxes, camera_pose(0.0, 0.0, CAM_H, float(yaw)), INTR))
     xs, ys = m.grid.frame.cell_centres()
@@ -67,7 +67,7 @@ def test_box_heights_and_iou() -> None:
 
 
 def test_inflation_grows_by_robot_radius() -> None:
-    m = BevMap(MapParams(robot_radius_m=0.3))
+    m = BevMap(MapConfig(robot_radius_m=0.3))
     m.update(render([WALL], camera_pose(0.0, 0.0, CAM_H, 0.0), INTR))
     inflated = m.grid.inflated(0.3)
     assert _cell_state(m, (2.6, 0.0)) == "free"

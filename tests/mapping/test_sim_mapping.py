@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from gcvln.config import AgentConfig
-from gcvln.mapping import BevMap, MapParams
+from gcvln.mapping import BevMap, MapConfig
 from gcvln.mapping.metrics import dilate, tolerant_iou
 from gcvln.mapping.objects import ObjectInstance
 from gcvln.types import Pose2D, Twist
@@ -71,7 +71,7 @@ def scan(noise: bool) -> Scan:
         labels = {i: info.label for i, info in sim.instances.items()}
         names = {i: info.name for i, info in sim.instances.items()}
         detector = SegmentationDetector(labels, np.random.default_rng(0))
-        bev = BevMap(MapParams.from_config(AgentConfig(), spec))
+        bev = BevMap(MapConfig.from_config(AgentConfig(), spec))
         seen: dict[int, int] = {}
         wz = 0.6
         sim.send(Twist(0.0, 0.0, wz))

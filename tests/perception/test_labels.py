@@ -68,7 +68,7 @@ def test_factory_and_protocol() -> None:
     m = make_label_matcher(AgentConfig())
     assert isinstance(m, LabelMatcher) and isinstance(m, LexicalMatcher)
     with pytest.raises(ConfigError, match="label_matcher"):
-        make_label_matcher(AgentConfig(label_matcher="magic"))
+        make_label_matcher(AgentConfig().with_params(label_matcher="magic"))
 
 
 HAVE_EMBED = all(

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from gcvln.config import AgentConfig
+from gcvln.config import NavigatorConfig
 from gcvln.geometry.grid import GridFrame
 from gcvln.mapping.occupancy import OccupancyGrid
 from gcvln.planning.follower import PathFollower
@@ -62,7 +62,7 @@ def _min_clearance(poses: list[Pose2D], frame: GridFrame, occ: np.ndarray) -> fl
 def test_holonomic_round_a_corner_within_limits_without_collision() -> None:
     frame, occ = _l_corridor()
     grid = OccupancyGrid.from_masks(frame, occ)
-    nav = LocalNavigator(ROBOT, AgentConfig())
+    nav = LocalNavigator(ROBOT, NavigatorConfig())
     nav.set_goal((5.25, 7.0))
     poses, cmds, statuses = _drive(nav, grid, Pose2D(0.7, 0.75, 0.0), 1200, ROBOT)
     assert statuses[-1] == NavStatus.REACHED
@@ -76,7 +76,7 @@ def test_holonomic_round_a_corner_within_limits_without_collision() -> None:
 def test_differential_base_turns_in_place_and_never_strafes() -> None:
     frame, occ = _l_corridor()
     grid = OccupancyGrid.from_masks(frame, occ)
-    nav = LocalNavigator(DIFF, AgentConfig())
+    nav = LocalNavigator(DIFF, NavigatorConfig())
     nav.set_goal((5.25, 7.0))
     poses, cmds, statuses = _drive(nav, grid, Pose2D(0.7, 0.75, math.pi), 1500, DIFF)
     assert statuses[-1] == NavStatus.REACHED
@@ -89,7 +89,7 @@ def test_replans_round_an_obstacle_that_appears() -> None:
     frame = GridFrame((0.0, 0.0), 0.05, (100, 200))
     occ = np.zeros(frame.shape, dtype=bool)
     grid = OccupancyGrid.from_masks(frame, occ)
-    nav = LocalNavigator(ROBOT, AgentConfig())
+    nav = LocalNavigator(ROBOT, NavigatorConfig())
     nav.set_goal((9.0, 2.5))
     pose = Pose2D(1.0, 2.5, 0.0)
     first = nav.step(pose, 0.0, grid).plan
@@ -108,7 +108,7 @@ def test_stuck_robot_recovers_then_fails_safely() -> None:
     occ = np.zeros(frame.shape, dtype=bool)
     occ[:, 150:] = True  # a wall at x = 7.5 behind the goal... the goal is free
     grid = OccupancyGrid.from_masks(frame, occ)
-    nav = LocalNavigator(ROBOT, AgentConfig(stuck_timeout_s=2.0))
+    nav = LocalNavigator(ROBOT, NavigatorConfig(stuck_timeout_s=2.0))
     nav.set_goal((6.0, 2.5))
     pose = Pose2D(1.0, 2.5, 0.0)
     statuses, cmds = [], []
@@ -131,7 +131,7 @@ def test_blocked_goal_reports_unreachable_at_nearest_point() -> None:
     xs, ys = frame.cell_centres()
     occ = (xs > 6.0) & (xs < 8.0) & (ys > 1.5) & (ys < 3.5)  # goal inside a box
     grid = OccupancyGrid.from_masks(frame, occ)
-    nav = LocalNavigator(ROBOT, AgentConfig())
+    nav = LocalNavigator(ROBOT, NavigatorConfig())
     nav.set_goal((7.0, 2.5))
     poses, cmds, statuses = _drive(nav, grid, Pose2D(1.0, 2.5, 0.0), 800, ROBOT)
     assert statuses[-1] == NavStatus.UNREACHABLE and cmds[-1] == cmds[-1]
@@ -148,7 +148,7 @@ def test_follower_stops_at_path_end_and_respects_zero_path() -> None:
 def test_non_finite_pose_brakes() -> None:
     frame = GridFrame((0.0, 0.0), 0.05, (100, 100))
     grid = OccupancyGrid.from_masks(frame, np.zeros(frame.shape, dtype=bool))
-    nav = LocalNavigator(ROBOT, AgentConfig())
+    nav = LocalNavigator(ROBOT, NavigatorConfig())
     nav.set_goal((4.0, 2.5))
     moving = nav.step(Pose2D(1.0, 2.5, 0.0), 0.0, grid)
     for k in range(1, 20):

@@ -8,7 +8,7 @@ import math
 import pytest
 
 from gcvln.config import AgentConfig
-from gcvln.mapping import BevMap, MapParams
+from gcvln.mapping import BevMap, MapConfig
 from gcvln.planning.navigator import LocalNavigator, NavStatus
 from gcvln.types import Pose2D
 from testbench.robot_model import find_robot
@@ -44,8 +44,8 @@ def test_drives_round_a_corner_without_collision() -> None:
     sensors = SensorSettings(CameraSettings(320, 200, 5.0, True), PoseSettings(0.0))
     sim = Simulation(layout, robot, START, sensors, [], seed=1, control_rate_hz=CONTROL_HZ)
     try:
-        bev = BevMap(MapParams.from_config(config, spec))
-        nav = LocalNavigator(spec, config)
+        bev = BevMap(MapConfig.from_config(config, spec))
+        nav = LocalNavigator(spec, config.navigator)
         goal_odom = START.inverse().compose(Pose2D(*GOAL_XY))
         nav.set_goal((goal_odom.x, goal_odom.y))
         status = NavStatus.DRIVING
@@ -67,7 +67,7 @@ def test_drives_round_a_corner_without_collision() -> None:
                 sim.step()
         final = sim.true_pose()
         assert status == NavStatus.REACHED, (status, final)
-        assert math.dist((final.x, final.y), GOAL_XY) <= config.waypoint_tolerance_m + 0.1
+        assert math.dist((final.x, final.y), GOAL_XY) <= config.navigator.waypoint_tolerance_m + 0.1
         assert sim.collisions == 0
         assert max_speed <= spec.max_linear_speed_m_s + 1e-9
         assert sim.now_s() < 45.0

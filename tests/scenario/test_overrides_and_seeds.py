@@ -37,7 +37,7 @@ def test_design_md_examples_apply(path: Path) -> None:
     assert s.goal.radius == 3.0 and s.seed == 9
     assert s.faults[0].probability == 0.25  # type: ignore[union-attr]
     config = s.agent_config()
-    assert config.exclusion_radius_m == 0.8 and config.ablation is Ablation.NO_BACKTRACKING
+    assert config.solver.exclusion_radius_m == 0.8 and config.ablation is Ablation.NO_BACKTRACKING
 
 
 def test_set_creates_missing_mappings(path: Path) -> None:
@@ -66,7 +66,7 @@ def test_set_creates_missing_mappings(path: Path) -> None:
         (
             "agent.params.max_solutions=2.5",
             r"--set agent\.params\.max_solutions=2\.5: "
-            r"agent parameter 'max_solutions' must be a int",
+            r"agent parameter 'max_solutions' must be a whole number",
         ),
         ("faults.5.probability=0.1", r"--set faults\.5\.probability=0\.1: faults has 2 entries"),
         ("goal.radius.x=1", r"'goal\.radius' is a single value"),
