@@ -11,7 +11,7 @@ import textwrap
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 import numpy.typing as npt
@@ -26,10 +26,46 @@ from testbench.report.style import COLORS, lighten
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
-    from testbench.runner.recording_messages import PlanSnapshot
     from testbench.world.layout import Layout
 
 XY = tuple[float, float]
+
+
+class _Waypoint(Protocol):
+    @property
+    def order(self) -> int: ...
+    @property
+    def xy(self) -> XY: ...
+    @property
+    def node(self) -> str: ...
+    @property
+    def status(self) -> str: ...
+
+
+class _Backtrack(Protocol):
+    @property
+    def from_xy(self) -> XY: ...
+    @property
+    def to_xy(self) -> XY: ...
+
+
+class _Region(Protocol):
+    @property
+    def node(self) -> str: ...
+    @property
+    def polygon_xy(self) -> tuple[XY, ...]: ...
+
+
+class PlanPicture(Protocol):
+    """The plan a picture draws (the runner's PlanSnapshot is one; the report, a layer below
+    the runner, does not import it): waypoints in visiting order, backtracks, regions."""
+
+    @property
+    def waypoints(self) -> Sequence[_Waypoint]: ...
+    @property
+    def backtracks(self) -> Sequence[_Backtrack]: ...
+    @property
+    def regions(self) -> Sequence[_Region]: ...
 
 
 @dataclass(frozen=True)
@@ -58,7 +94,7 @@ class TopdownData:
     goal_radius_m: float = 3.0
     reference_xy: npt.NDArray[np.float64] | None = None
     path_xy: npt.NDArray[np.float64] | None = None
-    plan: PlanSnapshot | None = None
+    plan: PlanPicture | None = None
     collisions_xy: Sequence[XY] = ()
     outcome: Outcome | None = None
     instruction: str = ""
@@ -365,7 +401,7 @@ def _draw_start(ax: Axes, start: Pose2D, radius_m: float) -> None:
     )
 
 
-def _draw_regions(ax: Axes, plan: PlanSnapshot) -> None:
+def _draw_regions(ax: Axes, plan: PlanPicture) -> None:
     for region in plan.regions:
         if len(region.polygon_xy) < 3:
             continue
@@ -394,7 +430,7 @@ def _draw_regions(ax: Axes, plan: PlanSnapshot) -> None:
         )
 
 
-def _draw_plan(ax: Axes, plan: PlanSnapshot) -> None:
+def _draw_plan(ax: Axes, plan: PlanPicture) -> None:
     ordered = sorted(plan.waypoints, key=lambda w: w.order)
     if len(ordered) > 1:
         xy = np.array([w.xy for w in ordered])

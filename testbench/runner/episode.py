@@ -96,8 +96,8 @@ def run_episode(
     )
     recorder = None
     try:
-        from testbench.agents.factory import build_agent
         from testbench.runner.base_link import open_episode_base
+        from testbench.runner.episode_agent import build_agent
 
         base = open_episode_base(options.base, sim, robot, ctx, seed)
         agent = build_agent(scenario, ctx, robot, config, sim)
