@@ -1,25 +1,31 @@
-"""Hexmove TRIGGER-A and HEX-STD defaults from docs/hardware.md, in one place.
+"""Hexmove TRIGGER-A and HEX-STD defaults, in one place: every driver, the emulated chassis and
+the CLI take them as parameters with these defaults.
 
-These are the fallbacks used until robots/hexmove_urdf/robot.yaml provides the same facts;
-every driver, the emulated chassis and the CLI take them as parameters with these defaults.
+The robot's facts (CAN ids, bit rate, baud, stream rates and timeouts, wheel geometry, limits)
+are read from robots/hexmove_urdf/robot.yaml, the one place for them; what that file does not
+hold (the protocol's modes, the other models' codes, host-side timeouts) is given here, from
+docs/hardware.md.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 from gcvln.types import RobotSpec
+from testbench.robot_model import REPO_ROBOTS_DIR, load_robot_file
+
+_TRIGGER_A = load_robot_file(REPO_ROBOTS_DIR / "hexmove_urdf" / "robot.yaml")
+_CAN, _KINEMATICS = _TRIGGER_A.can, _TRIGGER_A.kinematics
 
 # HEX-STD identifiers (ID = class << 24 | type << 16 | num << 8 | func).
-CLASS_CHASSIS = 0x01
-TYPE_TRIGGER_A = 0x11
+CLASS_CHASSIS = _CAN.device_class
+TYPE_TRIGGER_A = _CAN.device_type
 TYPE_TRIGGER_X = 0x12
 TYPE_TRIGGER_C1 = 0xC3
-DEVICE_NUM = 0x01
+DEVICE_NUM = _CAN.device_num
 
-CAN_BITRATE = 500_000
-SERIAL_BAUD = 460_800
+CAN_BITRATE = _CAN.bitrate
+SERIAL_BAUD = _TRIGGER_A.serial.baud
 
 # Chassis modes (state frame / state set).
 MODE_STANDBY = 0
@@ -33,11 +39,11 @@ MODE_NAMES = {MODE_STANDBY: "standby", MODE_REMOTE: "remote", MODE_CAN: "can", M
 class HexStdTiming:
     """Rates and timeouts of the host driver and the chassis (seconds, hertz)."""
 
-    speed_rate_hz: float = 50.0  # host speed-set stream (vendor: 50-100 Hz)
-    feedback_rate_hz: float = 50.0  # chassis feedback period assumed 20 ms
+    speed_rate_hz: float = _CAN.speed_rate_hz  # host speed-set stream (vendor: 50-100 Hz)
+    feedback_rate_hz: float = 1.0 / _CAN.feedback_period_s  # chassis feedback (assumed 20 ms)
     heartbeat_rate_hz: float = 10.0  # chassis heartbeat (assumption; the watchdog allows 1.5 s)
-    command_timeout_s: float = 0.5  # host: a command older than this becomes zero
-    heartbeat_timeout_s: float = 1.5  # host: no heartbeat for this long -> offline
+    command_timeout_s: float = _CAN.command_timeout_s  # host: an older command becomes zero
+    heartbeat_timeout_s: float = _CAN.heartbeat_timeout_s  # host: no heartbeat -> offline
     discovery_timeout_s: float = 2.0  # host: no heartbeat at all within this -> offline
     chassis_command_timeout_s: float = 0.5  # chassis: no 0x12 for this long -> stop, host lost
     retry_period_s: float = 0.2  # host: resend enable / mode while bringing the base up
@@ -48,26 +54,17 @@ class HexStdTiming:
 class DeltaOmniGeometry:
     """TRIGGER-A wheel geometry: wheels at 60, 180, -60 degrees; lengths in metres."""
 
-    wheel_distance_m: float = 0.327  # centre to wheel contact (L)
-    wheel_radius_m: float = 0.103
-    odom_width_m: float = 0.5655  # the vendor driver's w (= L * sqrt(3))
+    wheel_distance_m: float = _KINEMATICS.wheel_distance_m  # centre to wheel contact (L)
+    wheel_radius_m: float = _KINEMATICS.wheel_radius_m
+    odom_width_m: float = _KINEMATICS.odometry_width_m  # the vendor driver's w (= L * sqrt(3))
 
 
 DEFAULT_TIMING = HexStdTiming()
 DEFAULT_GEOMETRY = DeltaOmniGeometry()
 
-# Assumed limits (hardware.md: top speed and acceleration are unknown).
-TRIGGER_A_SPEC = RobotSpec(
-    name="hexmove_trigger_a",
-    footprint_radius_m=0.37,
-    full_height_m=1.0,
-    camera_height_m=0.88,
-    max_linear_speed_m_s=0.8,
-    max_angular_speed_rad_s=1.5,
-    max_linear_accel_m_s2=1.0,
-    max_angular_accel_rad_s2=math.pi,
-    holonomic=True,
-)
+# Limits and size as robot.yaml gives them (its assumptions: hardware.md does not publish the
+# top speed and acceleration).
+TRIGGER_A_SPEC: RobotSpec = _TRIGGER_A.spec()
 
 # Battery: TRIGGER-A pack voltage is unknown; the emulated chassis reports this (assumption).
 EMULATED_BATTERY_V = 25.2
