@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import cv2
 import numpy as np
+import numpy.typing as npt
 
 from gcvln.graph.library import BoundConstraint
 from gcvln.tree import BranchKind, NavigationTree
@@ -85,8 +86,11 @@ def plan_view(tree: NavigationTree, regions: Sequence[RegionView]) -> PlanView:
     return PlanView(waypoints, tuple(backtracks), tuple(regions))
 
 
-def occupancy_values(occupied: np.ndarray, free: np.ndarray) -> np.ndarray:
-    """Boolean layers -> int8 cells: 100 occupied, 0 free, -1 unknown."""
+def occupancy_values(
+    occupied: npt.NDArray[np.bool_], free: npt.NDArray[np.bool_]
+) -> npt.NDArray[np.int8]:
+    """Boolean layers -> int8 cells: 100 occupied, 0 free, -1 unknown (also the /map values
+    of a recording)."""
     out = np.full(occupied.shape, UNKNOWN, dtype=np.int8)
     out[free] = FREE
     out[occupied] = OCCUPIED

@@ -8,10 +8,10 @@ from __future__ import annotations
 
 import math
 import textwrap
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, fields
 from pathlib import Path
-from typing import TYPE_CHECKING, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 import numpy.typing as npt
@@ -80,6 +80,17 @@ class Outcome:
     ndtw: float | None = None
     path_length: float | None = None
     collisions: int | None = None
+
+    @classmethod
+    def of(cls, figures: Mapping[str, Any]) -> Outcome:
+        """From a result's figures by their result.json keys (others ignored); a non-finite
+        ne is None."""
+        names = {f.name for f in fields(cls)}
+        kept = {k: v for k, v in figures.items() if k in names}
+        ne = kept.get("ne")
+        if ne is not None and not math.isfinite(ne):
+            kept["ne"] = None
+        return cls(**kept)
 
 
 @dataclass(frozen=True)

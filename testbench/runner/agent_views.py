@@ -10,8 +10,8 @@ from typing import Any
 
 import numpy as np
 
+from gcvln.agent.views import occupancy_values
 from gcvln.geometry.grid import GridFrame
-from testbench.runner.foxglove_geometry import occupancy_values
 from testbench.runner.recording_messages import (
     Backtrack,
     ConstraintRegion,

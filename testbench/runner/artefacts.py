@@ -174,16 +174,7 @@ class ArtefactWriter:
             path_xy=np.asarray(trace.path_xy, dtype=float),
             plan=plan,
             collisions_xy=(),
-            outcome=Outcome(
-                success=result.success,
-                ne=result.ne if np.isfinite(result.ne) else None,
-                spl=result.spl,
-                stop_reason=result.stop_reason,
-                osr=result.osr,
-                ndtw=result.ndtw,
-                path_length=result.path_length,
-                collisions=result.collisions,
-            ),
+            outcome=Outcome.of(result.to_json_dict()),
             instruction=" ".join(self.scenario.instruction.split()),
             robot_radius_m=robot_radius,
         )

@@ -10,7 +10,6 @@ import numpy.typing as npt
 from foxglove import messages as fm
 
 from gcvln.types import Pose2D
-from testbench.runner.recording_topics import OCCUPANCY_FREE, OCCUPANCY_OCCUPIED, OCCUPANCY_UNKNOWN
 
 
 def yaw_quaternion(yaw_rad: float) -> tuple[float, float, float, float]:
@@ -44,16 +43,6 @@ def pose2d_matrix(pose: Pose2D) -> npt.NDArray[np.float64]:
     out = np.eye(4)
     out[:2, :2] = [[c, -s], [s, c]]
     out[:2, 3] = [pose.x, pose.y]
-    return out
-
-
-def occupancy_values(
-    occupied: npt.NDArray[np.bool_], free: npt.NDArray[np.bool_]
-) -> npt.NDArray[np.int8]:
-    """Boolean layers -> the /map cell values: 100 occupied, 0 free, -1 unknown."""
-    out = np.full(occupied.shape, OCCUPANCY_UNKNOWN, dtype=np.int8)
-    out[free] = OCCUPANCY_FREE
-    out[occupied] = OCCUPANCY_OCCUPIED
     return out
 
 

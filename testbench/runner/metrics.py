@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -31,6 +32,10 @@ class EpisodeMetrics:
     sdtw: float
     path_length: float
     collisions: int
+
+    def as_dict(self) -> dict[str, Any]:
+        """The metrics by their result.json keys (ne may be inf: unreachable)."""
+        return asdict(self)
 
 
 def path_length(path_xy: npt.ArrayLike) -> float:

@@ -35,6 +35,7 @@ from foxglove import channels as fch
 from foxglove import messages as fm
 from foxglove.mcap import MCAPCompression, MCAPWriteOptions
 
+from gcvln.agent.views import occupancy_values
 from gcvln.geometry.grid import GridFrame
 from gcvln.types import CameraIntrinsics, Pose2D, RgbdFrame
 from testbench.errors import BadInputError
@@ -45,7 +46,6 @@ from testbench.runner.foxglove_geometry import (
     frame_transform,
     log_time_ns,
     matrix_quaternion,
-    occupancy_values,
     pose2d_matrix,
     quaternion,
     timestamp,

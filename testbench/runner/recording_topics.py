@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from typing import Any
 
+from gcvln.agent.views import FREE, OCCUPIED, UNKNOWN
+
 RECORDING_FORMAT = "testbench-recording/1"
 EPISODE_METADATA = "testbench.episode"
 RESULT_METADATA = "testbench.result"
@@ -34,9 +36,10 @@ TOPIC_EVAL_COLLISION = "/eval/collision"
 TOPIC_EVAL_PLAN = "/eval/plan"
 TOPIC_EVAL_STOP = "/eval/stop"
 
-OCCUPANCY_UNKNOWN = -1
-OCCUPANCY_FREE = 0
-OCCUPANCY_OCCUPIED = 100
+# /map cell values: the agent's map view's own (gcvln.agent.views).
+OCCUPANCY_UNKNOWN = UNKNOWN
+OCCUPANCY_FREE = FREE
+OCCUPANCY_OCCUPIED = OCCUPIED
 
 NUMBER_SCHEMA = {"type": "number"}
 JSON_SCHEMAS: dict[str, tuple[str, dict[str, Any]]] = {

@@ -373,14 +373,7 @@ def replay_result(
     out.setdefault("sim_time_s", recording.sim_time_s)
     final = recording.path_xy[-1]
     out.update(
-        success=metrics.success,
-        ne=_finite(metrics.ne),
-        osr=metrics.osr,
-        spl=metrics.spl,
-        ndtw=metrics.ndtw,
-        sdtw=metrics.sdtw,
-        path_length=metrics.path_length,
-        collisions=metrics.collisions,
+        {key: _finite(value) for key, value in metrics.as_dict().items()},
         stop_reason=recording.stop_reason or "unknown",
         shortest_path_m=truth.shortest_path_m,
         goal_radius_m=truth.success_radius_m,
@@ -446,15 +439,8 @@ def topdown_data(recording: Recording, truth: EpisodeTruth, metrics: EpisodeMetr
         path_xy=recording.path_xy,
         plan=recording.final_plan(),
         collisions_xy=recording.collision_xy,
-        outcome=Outcome(
-            success=metrics.success,
-            ne=_finite(metrics.ne),
-            spl=metrics.spl,
-            stop_reason=recording.stop_reason or "unknown",
-            osr=metrics.osr,
-            ndtw=metrics.ndtw,
-            path_length=metrics.path_length,
-            collisions=metrics.collisions,
+        outcome=Outcome.of(
+            {**metrics.as_dict(), "stop_reason": recording.stop_reason or "unknown"}
         ),
         instruction=truth.instruction,
         robot_radius_m=truth.robot_radius_m,
