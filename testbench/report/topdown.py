@@ -8,10 +8,10 @@ from __future__ import annotations
 
 import math
 import textwrap
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, fields
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 import numpy.typing as npt
@@ -27,10 +27,46 @@ from testbench.world.assets import Shape
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
-    from testbench.runner.recording_messages import PlanSnapshot
     from testbench.world.layout import Layout, PlacedObject
 
 XY = tuple[float, float]
+
+
+class _Waypoint(Protocol):
+    @property
+    def order(self) -> int: ...
+    @property
+    def xy(self) -> XY: ...
+    @property
+    def node(self) -> str: ...
+    @property
+    def status(self) -> str: ...
+
+
+class _Backtrack(Protocol):
+    @property
+    def from_xy(self) -> XY: ...
+    @property
+    def to_xy(self) -> XY: ...
+
+
+class _Region(Protocol):
+    @property
+    def node(self) -> str: ...
+    @property
+    def polygon_xy(self) -> tuple[XY, ...]: ...
+
+
+class PlanPicture(Protocol):
+    """The plan a picture draws (the runner's PlanSnapshot is one; the report, a layer below
+    the runner, does not import it): waypoints in visiting order, backtracks, regions."""
+
+    @property
+    def waypoints(self) -> Sequence[_Waypoint]: ...
+    @property
+    def backtracks(self) -> Sequence[_Backtrack]: ...
+    @property
+    def regions(self) -> Sequence[_Region]: ...
 
 
 @dataclass(frozen=True)
@@ -46,6 +82,17 @@ class Outcome:
     path_length: float | None = None
     collisions: int | None = None
 
+    @classmethod
+    def of(cls, figures: Mapping[str, Any]) -> Outcome:
+        """From a result's figures by their result.json keys (others ignored); a non-finite
+        ne is None."""
+        names = {f.name for f in fields(cls)}
+        kept = {k: v for k, v in figures.items() if k in names}
+        ne = kept.get("ne")
+        if ne is not None and not math.isfinite(ne):
+            kept["ne"] = None
+        return cls(**kept)
+
 
 @dataclass(frozen=True)
 class TopdownData:
@@ -59,7 +106,7 @@ class TopdownData:
     goal_radius_m: float = 3.0
     reference_xy: npt.NDArray[np.float64] | None = None
     path_xy: npt.NDArray[np.float64] | None = None
-    plan: PlanSnapshot | None = None
+    plan: PlanPicture | None = None
     collisions_xy: Sequence[XY] = ()  # where each collision began (base_link, world frame)
     collision_names: Sequence[str] = ()  # what each one hit, same order ("" unknown)
     outcome: Outcome | None = None
@@ -415,7 +462,7 @@ def _draw_start(ax: Axes, start: Pose2D, radius_m: float) -> None:
     )
 
 
-def _draw_regions(ax: Axes, plan: PlanSnapshot) -> None:
+def _draw_regions(ax: Axes, plan: PlanPicture) -> None:
     for region in plan.regions:
         if len(region.polygon_xy) < 3:
             continue
@@ -444,7 +491,7 @@ def _draw_regions(ax: Axes, plan: PlanSnapshot) -> None:
         )
 
 
-def _draw_plan(ax: Axes, plan: PlanSnapshot) -> None:
+def _draw_plan(ax: Axes, plan: PlanPicture) -> None:
     ordered = sorted(plan.waypoints, key=lambda w: w.order)
     if len(ordered) > 1:
         xy = np.array([w.xy for w in ordered])

@@ -101,8 +101,8 @@ def run_episode(
     )
     recorder = None
     try:
-        from testbench.agents.factory import build_agent
         from testbench.runner.base_link import open_episode_base
+        from testbench.runner.episode_agent import build_agent
 
         base = open_episode_base(options.base, sim, robot, ctx, seed)
         agent = build_agent(scenario, ctx, robot, config, sim)
@@ -265,14 +265,7 @@ def episode_result(
     result = Result(
         scenario=scenario.name,
         seed=seed,
-        success=metrics.success,
-        ne=metrics.ne,
-        osr=metrics.osr,
-        spl=metrics.spl,
-        ndtw=metrics.ndtw,
-        sdtw=metrics.sdtw,
-        path_length=metrics.path_length,
-        collisions=metrics.collisions,
+        **metrics.as_dict(),
         stop_reason=trace.stop_reason,
         sim_time_s=round(sim_time_s, 6),
         wall_time_s=wall_time_s,

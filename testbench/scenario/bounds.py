@@ -28,34 +28,35 @@ WORLD_MAX_SIDE_M = 500.0  # of the world's bounding box
 # checking a 100 m square peaks at 0.35 GB (2.7 s on a quiet core), a 200 m one at 1.0 GB.
 WORLD_MAX_AREA_M2 = 10_000.0
 # Agent parameters that size the agent's grids: a 0.1 mm map cell asks for 95 GiB.
-AGENT_PARAM_RANGES: dict[str, tuple[float, float]] = {
-    "map_cell_m": (0.01, 1.0),
-    "solver_grid_m": (0.01, 1.0),
+# (group, field) of the resolved configuration -> allowed range
+AGENT_PARAM_RANGES: dict[tuple[str, str], tuple[float, float]] = {
+    ("perception", "map_cell_m"): (0.01, 1.0),
+    ("solver", "grid_m"): (0.01, 1.0),
 }
 
 
 def check_agent_params(params: dict[str, Any], add: AddIssue) -> None:
-    """Each parameter known to the agent's config, of its type, within its domain."""
+    """Each parameter known to the agent's config (a flat name, a GROUP.FIELD path or a group's
+    mapping), of its type, within its domain."""
     from gcvln.solver import make_waypoint_solver
 
     for name, value in params.items():
         try:
-            AgentConfig().with_params({name: value})
+            config = AgentConfig().with_params({name: value})
+        except ConfigError as exc:
+            add(("agent", "params", *(exc.key or (name,))), str(exc))
+            continue
+        try:
+            make_waypoint_solver(config)
         except ConfigError as exc:
             add(("agent", "params", name), str(exc))
-            continue
-        if name == "solver":
-            try:
-                make_waypoint_solver(AgentConfig().with_params({name: value}))
-            except ConfigError as exc:
-                add(("agent", "params", name), str(exc))
-        if name in AGENT_PARAM_RANGES:
-            lo, hi = AGENT_PARAM_RANGES[name]
-            number = float(value)
+        for (group, field), (lo, hi) in AGENT_PARAM_RANGES.items():
+            number = float(getattr(getattr(config, group), field))
             if not lo <= number <= hi:
                 add(
                     ("agent", "params", name),
-                    f"agent parameter '{name}' must be between {lo:g} and {hi:g}, got {number:g}",
+                    f"agent parameter '{group}.{field}' must be between {lo:g} and {hi:g},"
+                    f" got {number:g}",
                 )
 
 
@@ -64,7 +65,7 @@ def check_camera_rate(scenario: Scenario, add: AddIssue) -> None:
 
     A camera silent for longer than the agent's sensor_timeout_s ends the run (exit 3).
     """
-    from testbench.sim.simulation import PHYSICS_RATE_HZ, steps_per_period
+    from testbench.rates import PHYSICS_RATE_HZ, steps_per_period
 
     path: Path_ = ("sensors", "camera", "rate_hz")
     rate_hz = scenario.sensors.camera.rate_hz

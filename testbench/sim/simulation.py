@@ -10,7 +10,6 @@ resetSimulation on a fresh client), so nothing carries over between episodes.
 from __future__ import annotations
 
 import logging
-import math
 import os
 import sys
 from collections import OrderedDict, deque
@@ -23,6 +22,7 @@ import pybullet as p
 from gcvln.types import Pose2D, Pose3D, PoseStamped, RgbdFrame, Twist
 from testbench.errors import BadInputError
 from testbench.lifetime import ClosesOnExit
+from testbench.rates import PHYSICS_RATE_HZ, steps_per_period
 from testbench.robot_model import RobotModel
 from testbench.sim.camera import CameraSettings, SimCamera
 from testbench.sim.detector_model import IDEAL, Capture, DetectorParams, detector_params
@@ -35,7 +35,6 @@ from testbench.world.layout import Layout
 
 log = logging.getLogger(__name__)
 
-PHYSICS_RATE_HZ = 240
 CAPTURES_KEPT = 64  # capture records kept for the detector model (frames in flight)
 
 
@@ -72,21 +71,6 @@ class SensorSettings:
             PoseSettings(float(pose.drift_per_m)),
             detector_params(getattr(sensors, "detector", None)),
         )
-
-
-def steps_per_period(rate_hz: float, physics_rate_hz: int, what: str) -> int:
-    """Physics steps per period of a loop rate; BadInputError unless the rate divides physics."""
-    if not (rate_hz > 0 and math.isfinite(rate_hz)):
-        raise BadInputError(f"{what} rate must be a positive number of hertz, got {rate_hz}")
-    steps = physics_rate_hz / rate_hz
-    if abs(steps - round(steps)) > 1e-9 or round(steps) < 1:
-        divisors = [d for d in range(1, physics_rate_hz + 1) if physics_rate_hz % d == 0]
-        options = ", ".join(f"{physics_rate_hz / d:g}" for d in divisors[:12])
-        raise BadInputError(
-            f"{what} rate {rate_hz:g} Hz does not divide the physics rate {physics_rate_hz} Hz; "
-            f"use one of {options}, ... Hz"
-        )
-    return round(steps)
 
 
 class Simulation(ClosesOnExit):
