@@ -39,6 +39,26 @@ BACKENDS: tuple[Backend, ...] = (
         "orbbec",
         "Orbbec Gemini 336L via pyorbbecsdk2",
     ),
+    # Detectors are not HAL devices (the agent calls them: gcvln.perception), but an on-robot
+    # run needs one, so `hal list` says whether each can be used here.
+    Backend(
+        "detector",
+        "http",
+        "gcvln.perception.http_detector",
+        "HttpDetector",
+        (),
+        None,
+        "a Grounded-SAM-2-style HTTP server (hardware.yaml detector.url)",
+    ),
+    Backend(
+        "detector",
+        "torchscript",
+        "gcvln.perception.torchscript_detector",
+        "TorchScriptDetector",
+        ("torch",),
+        "embed",
+        "a TorchScript model file run in-process (hardware.yaml detector.path)",
+    ),
     Backend(
         "pose",
         "realsense",
@@ -49,12 +69,6 @@ BACKENDS: tuple[Backend, ...] = (
         "Intel RealSense T265; pyrealsense2 2.53.1 exists only for Python <= 3.10",
     ),
 )
-
-# Kept for callers of the first registry version: kind -> (module, class, extra).
-BASE_BACKENDS: dict[str, tuple[str, str, str | None]] = {
-    b.kind: (b.module, b.cls, b.extra) for b in BACKENDS if b.role == "base"
-}
-
 
 def find_backend(role: str, kind: str) -> Backend:
     for backend in BACKENDS:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import signal
 import subprocess
@@ -161,5 +162,9 @@ def test_hal_list_names_every_backend_and_its_extra() -> None:
     rows = {tuple(line.split()[:3]) for line in result.stdout.splitlines()[1:]}
     assert ("base", "can", "yes") in rows and ("base", "serial", "yes") in rows
     assert any(r[:2] == ("camera", "orbbec") for r in rows)
+    # an on-robot run needs a detector: both kinds are listed with whether they work here
+    assert ("detector", "http", "yes") in rows  # standard library only
+    torch_here = importlib.util.find_spec("torch") is not None
+    assert ("detector", "torchscript", "yes" if torch_here else "no") in rows
     if "pyorbbecsdk" not in sys.modules and os.environ.get("TESTBENCH_HARDWARE") != "1":
         assert "gcvln-testbench[orbbec]" in result.stdout or ("camera", "orbbec", "yes") in rows

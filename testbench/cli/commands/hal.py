@@ -27,8 +27,8 @@ def run(args: argparse.Namespace) -> int:
         for row in rows:
             print(json.dumps(row))
         return 0
-    print(f"{'ROLE':<7} {'KIND':<10} {'USABLE':<7} DETAIL")
+    print(f"{'ROLE':<9} {'KIND':<12} {'USABLE':<7} DETAIL")
     for row in rows:
         usable = "yes" if row["available"] else "no"
-        print(f"{row['role']:<7} {row['kind']:<10} {usable:<7} {row['detail']}")
+        print(f"{row['role']:<9} {row['kind']:<12} {usable:<7} {row['detail']}")
     return 0
