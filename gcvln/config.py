@@ -326,7 +326,7 @@ def _expand(key: str, value: Any) -> list[tuple[Path, Any, tuple[str, ...]]]:
     if key in groups:
         raise ConfigError(
             f"agent parameter group '{key}' takes a mapping of its fields "
-            f"({', '.join(f.name for f in dataclasses.fields(groups[key]))}), got {value!r}",
+            f"({', '.join(f.name for f in dataclasses.fields(groups[key]))}), got {_shown(value)}",
             (key,),
         )
     raise _unknown(key, key, [*flat, *paths, *groups], (key,))
@@ -350,7 +350,8 @@ def _coerce(group: str, field_name: str, value: Any, where: tuple[str, ...]) -> 
         raise ConfigError(f"agent parameter '{name}' needs a value", where)
     if isinstance(value, Mapping | list | tuple | set):
         raise ConfigError(
-            f"agent parameter '{name}' must be {_kind(base)}, got {type(value).__name__} {value!r}",
+            f"agent parameter '{name}' must be {_kind(base)},"
+            f" got {type(value).__name__} {_shown(value)}",
             where,
         )
     try:
@@ -360,7 +361,7 @@ def _coerce(group: str, field_name: str, value: Any, where: tuple[str, ...]) -> 
     if isinstance(base, type) and issubclass(base, enum.Enum):
         allowed = ", ".join(str(m.value) for m in base)
         raise ConfigError(f"agent parameter '{name}': '{value}' is not one of {allowed}", where)
-    raise ConfigError(f"agent parameter '{name}' must be {_kind(base)}, got {value!r}", where)
+    raise ConfigError(f"agent parameter '{name}' must be {_kind(base)}, got {_shown(value)}", where)
 
 
 def _parse(base: Any, value: Any, name: str, where: tuple[str, ...]) -> Any:
@@ -373,16 +374,24 @@ def _parse(base: Any, value: Any, name: str, where: tuple[str, ...]) -> Any:
     if base is int:
         if isinstance(value, bool) or (isinstance(value, float) and not value.is_integer()):
             raise ValueError
-        count = int(value)
+        try:
+            count = int(value)
+        except OverflowError:  # float("inf")
+            raise ValueError from None
         if count < 0:
-            raise ConfigError(f"agent parameter '{name}' must be 0 or more, got {value!r}", where)
+            message = f"agent parameter '{name}' must be 0 or more, got {_shown(value)}"
+            raise ConfigError(message, where)
         return count
     if base is float:
         if isinstance(value, bool):
             raise ValueError
-        number = float(value)
+        try:
+            number = float(value)
+        except OverflowError:  # an integer past float's range (10**400)
+            number = math.inf
         if not math.isfinite(number):
-            raise ConfigError(f"agent parameter '{name}' must be finite, got {value!r}", where)
+            message = f"agent parameter '{name}' must be finite, got {_shown(value)}"
+            raise ConfigError(message, where)
         return number
     if base is str:
         if not isinstance(value, str):
@@ -407,3 +416,10 @@ def _kind(base: Any) -> str:
         return "one of " + ", ".join(str(m.value) for m in base)
     names = {bool: "true or false", int: "a whole number", float: "a number", str: "a string"}
     return names.get(base, getattr(base, "__name__", str(base)))
+
+
+def _shown(value: Any, limit: int = 60) -> str:
+    """A value for an error message, cut to `limit` characters (a 400-digit number, a long
+    string)."""
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."

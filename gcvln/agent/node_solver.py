@@ -83,6 +83,13 @@ class NodeSolve:
     robot_xy: XY
 
 
+# Ends the reason of a relaxation the method makes by design (a room type with no marker
+# objects, a stage that starts inside the room it names): logged at INFO, not as a warning,
+# since there is nothing a user should change. The others (a name no detector label matches)
+# stay warnings: the instruction or the scenario may want a different word.
+BY_DESIGN = " (by design)"
+
+
 def unlocatable_nodes(
     k: GraphConstraint, matcher: LabelMatcher, known_labels: Sequence[str] | None
 ) -> dict[str, str]:
@@ -97,7 +104,7 @@ def unlocatable_nodes(
         if ref.room:
             markers = room_markers(ref.name)
             if not markers:
-                out[node.name] = f"room '{ref.name}' has no object prior: type 4"
+                out[node.name] = f"room '{ref.name}' has no object prior: type 4{BY_DESIGN}"
             elif known_labels is not None and not any(
                 matcher.matches(m, label) for m in markers for label in known_labels
             ):
@@ -210,7 +217,9 @@ class NodeSolver:
             extent = self.view.room_extent(ref.name)
             if extent is not None:
                 if extent.contains(origin):
-                    self.relax(name, f"the stage starts inside the {ref.name}: type 4")
+                    self.relax(
+                        name, f"the stage starts inside the {ref.name}: type 4{BY_DESIGN}"
+                    )
                     if self.config.rooms.inside_bounds:
                         self.room_bounds[node.stage] = extent.box
                     return NodeSolve(
@@ -349,5 +358,8 @@ class NodeSolver:
             for c in self.k.constraints
         )
         self.k = dataclasses.replace(self.k, constraints=constraints)
-        log.warning("%s relaxed: %s", name, why)
-        self.events.emit("relaxed", f"{name}: {why}", node=name, level="warning")
+        level = logging.INFO if why.endswith(BY_DESIGN) else logging.WARNING
+        log.log(level, "%s relaxed: %s", name, why)
+        self.events.emit(
+            "relaxed", f"{name}: {why}", node=name, level=logging.getLevelName(level).lower()
+        )

@@ -72,6 +72,7 @@ class PlanResult:
     goal_distance_kind: str
     solves: list[SolveRecord] = field(default_factory=list)
     unseen: list[str] = field(default_factory=list)
+    relaxed: dict[str, str] = field(default_factory=dict)  # node -> why, as the solver logs it
 
     @property
     def final_xy(self) -> XY:
@@ -162,6 +163,7 @@ def plan_scenario(
         goal_distance_kind=kind,
         solves=solves,
         unseen=sorted(unseen),
+        relaxed=dict(solver.relaxed),
     )
 
 

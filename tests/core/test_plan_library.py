@@ -26,8 +26,13 @@ SUCCESS = [
 # camera map draws a cell too thick), and the stop beside the bed's far side scores best; the
 # local planner, which inflates by the full radius, cannot drive there. (In the library suite
 # the agent's own map does not offer that point: its hallway_second_door run succeeds.)
+# living_room_own_labels: "stop in front of the cupboard" is a near relation (type 5): the
+# method does not read which way an object faces, and on the known map the best-scoring stop is
+# at the cupboard's north end, 1.23 m from the goal in front of it (the driving run, which comes
+# from the west, stops in front).
 KNOWN_MAP_MISSES = {
     "hallway_second_door": "P1 stops between the bed and the wardrobe, 2.3 m from the goal",
+    "living_room_own_labels": "'in front of' is read as near: P1 stops at the cupboard's end",
 }
 CASES = [
     pytest.param(

@@ -158,8 +158,14 @@ def oversized(rng: random.Random, text: str, data: Data) -> tuple[str, Expect]:
     return text + "# " + "x" * (1024 * 1024 + rng.randint(1, 4096)) + "\n", "bad"
 
 
+def _in_comment(text: str, at: int) -> bool:
+    """Whether position `at` lies after a `#` on its line (a YAML comment, in these files)."""
+    line_start = text.rfind("\n", 0, at) + 1
+    return "#" in text[line_start:at]
+
+
 def huge_integer_text(rng: random.Random, text: str, data: Data) -> tuple[str, Expect]:
-    numbers = list(_NUMBER_TOKEN.finditer(text))
+    numbers = [m for m in _NUMBER_TOKEN.finditer(text) if not _in_comment(text, m.start())]
     m = rng.choice(numbers)
     digits = "9" * rng.choice([400, 5000, 20000])
     return text[: m.start()] + digits + text[m.end() :], "bad"

@@ -23,31 +23,31 @@ CASES: dict[str, Case] = {
         "params: {exclusion_radius_m: 1.0}",
         "params: {exclusion_radius_m: 1.0, max_solutions: -5}",
         "params:",
-        r"agent parameter 'max_solutions' must be a whole number >= 0, got -5",
+        r"agent parameter 'max_solutions' must be 0 or more, got -5",
     ),
     "nan_parameter": (
         "params: {exclusion_radius_m: 1.0}",
         "params: {exclusion_radius_m: .nan}",
         "params:",
-        r"agent parameter 'exclusion_radius_m' must be a finite float, got nan",
+        r"agent parameter 'exclusion_radius_m' must be finite, got nan",
     ),
     "list_for_a_number": (
         "params: {exclusion_radius_m: 1.0}",
         "params: {exclusion_radius_m: [1, 2]}",
         "params:",
-        r"agent parameter 'exclusion_radius_m' must be a finite float, got \[1, 2\]",
+        r"agent parameter 'exclusion_radius_m' must be a number, got list \[1, 2\]",
     ),
     "map_cell_too_small": (
         "params: {exclusion_radius_m: 1.0}",
         "params: {map_cell_m: 0.0001}",
         "params:",
-        r"agent parameter 'map_cell_m' must be between 0\.01 and 1, got 0\.0001",
+        r"agent parameter 'perception\.map_cell_m' must be between 0\.01 and 1, got 0\.0001",
     ),
     "unknown_solver": (
         "params: {exclusion_radius_m: 1.0}",
         "params: {solver: simplex}",
         "params:",
-        r"agent parameter 'solver': 'simplex' is not one of slsqp, raster",
+        r"agent parameter 'solver\.method' \(flat: solver\): 'simplex' is not one of slsqp, raster",
     ),
     "instruction_too_long": (
         "instruction: >\n  Walk down the hall and go through the door at the end.\n"

@@ -107,8 +107,8 @@ def _summary(result: PlanResult, picture: Path) -> None:
         f"  tree        {len(result.tree.nodes) - 1} branches, {back} backtracks, "
         f"{result.tree.expansions} expansions, stop: {result.done.reason}"
     )
-    if result.unseen:
-        print(f"  relaxed     {', '.join(result.unseen)} (nothing in the world looks like it)")
+    for name, why in sorted(result.relaxed.items()):
+        print(f"  relaxed     {name}: {why}")
     dist = (
         f"{result.goal_distance_m:.2f} m ({result.goal_distance_kind})"
         if math.isfinite(result.goal_distance_m)
