@@ -182,7 +182,9 @@ def run_job(job: SuiteJob) -> dict[str, Any]:
 
     try:
         text = job.source_text or Path(job.path).read_text(encoding="utf-8")
-        scenario = parse_scenario(text, job.path, job.overrides)
+        # files the scenario names by relative path (world.map) are found beside it, as
+        # load_scenario finds them (on a cluster: where the driver had the file)
+        scenario = parse_scenario(text, job.path, job.overrides, base_dir=Path(job.path).parent)
         scenario._source_path = Path(job.path)  # as load_scenario does: results name the file
         result = run_scenario(
             scenario,
