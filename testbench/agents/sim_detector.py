@@ -106,17 +106,26 @@ class FaultedSegmentationDetector:
             params.preset,
         )
         sim.detector_stats = self.stats
+        self._effects: dict[str, int] = {}
 
     def detect(self, frame: RgbdFrame, labels: Sequence[str]) -> list[Detection]:
         noise = noise_at(self._faults, frame.stamp_s)
         if self.model is None:
             self._inner.noise = noise
             out = self._inner.detect(frame, labels)
+            effects = self._inner.last_effects
         else:
             capture = self._sim.capture_of(frame.stamp_s)
             if capture is None:  # not a frame of this simulation (a test's own frame)
                 capture = self._sim_capture_now()
             out = self._faulted(self.model.detect(frame, labels, capture), frame, labels, noise)
+            effects = self._effects
+        t_s = frame.stamp_s
+        self._faults.note("detector_miss", t_s, "detections_removed", effects.get("missed", 0))
+        self._faults.note("detector_confusion", t_s, "labels_swapped", effects.get("swapped", 0))
+        self._faults.note(
+            "detector_false_positive", t_s, "false_detections", effects.get("false", 0)
+        )
         self.stats.record(frame, labels, out)
         return out
 
@@ -130,24 +139,31 @@ class FaultedSegmentationDetector:
         prompts: Sequence[str],
         noise: DetectorNoise,
     ) -> list[Detection]:
-        """The faults on top of the model: misses, label swaps by true class, false boxes."""
+        """The faults on top of the model: misses, label swaps by true class, false boxes
+        (what they did in self._effects)."""
+        self._effects = {}
         if noise == DetectorNoise():
             return detections
         rng: np.random.Generator = self._inner._rng
         info = self._sim.instances
         out: list[Detection] = []
+        missed = swapped = false = 0
         for det in detections:
             if rng.random() < noise.miss_probability:
+                missed += 1
                 continue
             true_label = info[det.instance_id].label if det.instance_id in info else None
             for conf in noise.confusions:
                 if rng.random() < conf.probability and true_label == conf.from_label:
                     det = Detection(conf.to_label, det.score, det.mask, det.instance_id,
                                     det.box_xyxy)  # fmt: skip
+                    swapped += 1
                     break
             out.append(det)
         for _ in range(int(rng.poisson(noise.false_positive_rate_per_frame))):
             fp = self._inner._false_positive(frame)
             if not prompts or any(self._filter(p, fp.label) for p in prompts):
                 out.append(fp)
+                false += 1
+        self._effects = {"missed": missed, "swapped": swapped, "false": false}
         return out

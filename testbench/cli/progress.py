@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 import time
 from pathlib import Path
-from typing import TextIO
+from typing import Any, TextIO
 
 from testbench.runner.episode import Progress
 from testbench.runner.result import Result
@@ -55,6 +55,19 @@ def seconds_since_start() -> float:
         return time.perf_counter() - _IMPORTED_AT
 
 
+def describe_fault(fault: dict[str, Any]) -> str:
+    """One scenario fault for a person: type, window and what it did."""
+    what = fault["type"]
+    sensor = fault.get("params", {}).get("sensor")
+    if sensor:
+        what += f" ({sensor})"
+    if fault.get("end_s") is None:
+        return f"{what} from {fault['start_s']:.1f} s: the run ended before it began"
+    window = f"{fault['start_s']:.1f}-{fault['end_s']:.1f} s"
+    effects = ", ".join(f"{n} {k.replace('_', ' ')}" for k, n in fault["effects"].items())
+    return f"{what} {window}: {effects or 'no effect counted'}"
+
+
 def print_result_table(result: Result, stream: TextIO) -> None:
     """The result as a table; the wall time row adds the command's own start-up (imports,
     loading, the ground truth) to the episode's wall time."""
@@ -92,6 +105,8 @@ def print_result_table(result: Result, stream: TextIO) -> None:
     ]
     if result.fault:
         rows.insert(2, ("fault", result.fault))
+    for fault in result.faults:
+        rows.append(("injected fault", describe_fault(fault)))
     for key, value in rows:
         table.add_row(key, value)
     Console(file=stream, width=100).print(table)

@@ -47,6 +47,7 @@ class EpisodeRecording:
         self._samples = 1
         self._last = start
         self.plan: Any = None
+        self._active_faults: frozenset[int] = frozenset()
         recorder.record_pose(0.0, start, Pose2D())  # the trace starts at the start pose
 
     def camera(self, t_s: float, frame: RgbdFrame) -> None:
@@ -68,6 +69,7 @@ class EpisodeRecording:
             _, hit_pose, other = sim.collision(self._collisions)
             self._collisions += 1
             rec.record_collision(t_s, at=hit_pose, other=other)
+        self._fault_changes(t_s, sim)
         frames = self.base.drain_frames()
         if frames:
             rec.record_base_frames(frames)
@@ -84,6 +86,26 @@ class EpisodeRecording:
         if t_s >= self._next_view_s:
             self._next_view_s = t_s + AGENT_VIEW_PERIOD_S
             self._record_views(t_s, agent)
+
+    def _fault_changes(self, t_s: float, sim: Simulation) -> None:
+        """Faults that began or ended since the last control step: /eval/faults and the
+        decision log, so a reader sees a camera stop where it happened."""
+        active = sim.faults.active_indices(t_s)
+        if active == self._active_faults:
+            return
+        ended, began = self._active_faults - active, active - self._active_faults
+        for event, indices in (("end", ended), ("start", began)):
+            for index in sorted(indices):
+                fault = sim.faults.faults[index]
+                self.recorder.record_fault(t_s, event, index, fault.type)
+                params = {k: v for k, v in fault.params.items() if k != "force"}
+                self.recorder.record_event(
+                    t_s,
+                    f"fault_{event}",
+                    {"fault": fault.type, "index": index, **params},
+                    level="warning" if event == "start" else "info",
+                )
+        self._active_faults = active
 
     def _record_views(self, t_s: float, agent: Any) -> None:
         from testbench.runner.agent_views import map_of, objects_of, plan_of
@@ -109,6 +131,7 @@ class EpisodeRecording:
         if frames:
             self.recorder.record_base_frames(frames)
         t_end = trace.stamps_s[-1] if trace.stamps_s else 0.0
+        self.recorder.record_fault_summary(t_end, result.faults)
         self.recorder.record_stop(
             t_end,
             result.stop_reason,

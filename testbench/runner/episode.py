@@ -121,6 +121,7 @@ def run_episode(
             _, hit_pose, other = sim.collision(index)
             trace.collisions.append((hit_pose.x, hit_pose.y, other))
         stats = sim.detector_stats
+        faults = sim.faults.report(sim_time_s)
         sim.close()
     wall_time_s = time.perf_counter() - wall_start
     result = episode_result(
@@ -128,6 +129,7 @@ def run_episode(
     )
     if stats is not None:
         result.detector_stats = stats.to_json()
+    result.faults = faults
     if recorder is not None:
         recorder.finish(result, trace)
     return result, trace, ctx

@@ -81,6 +81,7 @@ from testbench.runner.recording_topics import (
     TOPIC_COLOR,
     TOPIC_DEPTH,
     TOPIC_EVAL_COLLISION,
+    TOPIC_EVAL_FAULTS,
     TOPIC_EVAL_PLAN,
     TOPIC_EVAL_POSE,
     TOPIC_EVAL_STOP,
@@ -621,6 +622,15 @@ class EpisodeRecorder(ClosesOnExit):
         if at is not None:
             body.update(x=at.x, y=at.y)
         self._log_json(TOPIC_EVAL_COLLISION, t, body)
+
+    def record_fault(self, t_s: float, event: str, index: int, fault_type: str) -> None:
+        """A scenario fault began (event "start") or ended ("end") at t_s (file order index)."""
+        body = {"t_s": self._tick(t_s), "event": event, "index": index, "type": fault_type}
+        self._log_json(TOPIC_EVAL_FAULTS, t_s, body)
+
+    def record_fault_summary(self, t_s: float, faults: list[dict[str, Any]]) -> None:
+        """What each scenario fault did (result.json's `faults`), once at the end."""
+        self._log_json(TOPIC_EVAL_FAULTS, t_s, {"t_s": t_s, "event": "summary", "faults": faults})
 
     def record_stop(
         self,

@@ -36,6 +36,7 @@ TOPIC_EVAL_POSE = "/eval/pose"
 TOPIC_EVAL_COLLISION = "/eval/collision"
 TOPIC_EVAL_PLAN = "/eval/plan"
 TOPIC_EVAL_STOP = "/eval/stop"
+TOPIC_EVAL_FAULTS = "/eval/faults"  # a scenario fault began or ended; at the end, what each did
 
 # /map cell values: the agent's map view's own (gcvln.agent.views).
 OCCUPANCY_UNKNOWN = UNKNOWN
@@ -84,6 +85,20 @@ JSON_SCHEMAS: dict[str, tuple[str, dict[str, Any]]] = {
                 "odom": {"type": ["array", "null"], "items": NUMBER_SCHEMA},
             },
             "required": ["t_s", "x", "y", "yaw_rad"],
+        },
+    ),
+    TOPIC_EVAL_FAULTS: (
+        "testbench.Fault",
+        {
+            "type": "object",
+            "properties": {
+                "t_s": NUMBER_SCHEMA,
+                "event": {"type": "string", "enum": ["start", "end", "summary"]},
+                "index": {"type": "integer"},
+                "type": {"type": "string"},
+                "faults": {"type": "array"},
+            },
+            "required": ["t_s", "event"],
         },
     ),
     TOPIC_EVAL_COLLISION: (

@@ -50,6 +50,9 @@ class Result:
     out_dir: str = ""
     # The simulated detector's TP/FN/FP per class against the ground truth (None without one).
     detector_stats: dict[str, Any] | None = None
+    # One entry per scenario fault: type, start_s, end_s, params and the counts of its effects
+    # (frames_dropped, frames_withheld, detections_removed, ...).
+    faults: list[dict[str, Any]] = field(default_factory=list)
 
     def to_json_dict(self) -> dict[str, Any]:
         return {k: _finite(v) for k, v in asdict(self).items()}

@@ -157,10 +157,12 @@ class SimCamera:
     def render(self, now_s: float) -> RgbdFrame | None:
         """One frame at simulated time now_s, or None when a fault drops or stops it."""
         if self._faults.sensor_stopped("camera", now_s):
+            self._faults.note("sensor_stop", now_s, "frames_withheld", sensor="camera")
             return None
         drop_p = self._faults.probability("camera_dropout", now_s)
         if drop_p > 0.0 and self._rng.random() < drop_p:
             self.frames_dropped += 1
+            self._faults.note("camera_dropout", now_s, "frames_dropped")
             return None
         if self._before_render is not None:
             self._before_render()
@@ -193,6 +195,7 @@ class SimCamera:
         sigma_2m = self._sigma_at_2m(now_s)
         if sigma_2m > 0.0:
             depth = depth + self._rng.standard_normal(depth.shape) * stereo_sigma_m(depth, sigma_2m)
+            self._faults.note("depth_noise", now_s, "frames_noised")
         valid = (depth >= self.min_range_m) & (depth <= self.max_range_m)
         depth_m = np.where(valid, depth, 0.0).astype(np.float32)
         segmentation = self._lut(np.asarray(seg, dtype=np.int32).reshape(k.height, k.width))
@@ -213,10 +216,12 @@ class SimCamera:
         before-render hook, the fault and noise draws), so a run that reads no frames stays
         the same as one that renders them."""
         if self._faults.sensor_stopped("camera", now_s):
+            self._faults.note("sensor_stop", now_s, "frames_withheld", sensor="camera")
             return
         drop_p = self._faults.probability("camera_dropout", now_s)
         if drop_p > 0.0 and self._rng.random() < drop_p:
             self.frames_dropped += 1
+            self._faults.note("camera_dropout", now_s, "frames_dropped")
             return
         if self._before_render is not None:
             self._before_render()

@@ -72,6 +72,9 @@ class SegmentationDetector:
         self._rng = rng
         self.noise = noise or DetectorNoise()
         self._filter = label_filter or (lambda prompt, label: prompt.lower() == label.lower())
+        # what the noise did to the last detect() call: prompted objects missed, labels
+        # swapped, false boxes reported
+        self.last_effects: dict[str, int] = {}
 
     def _wanted(self, label: str, prompts: Sequence[str]) -> bool:
         return not prompts or any(self._filter(p, label) for p in prompts)
@@ -88,6 +91,7 @@ class SegmentationDetector:
         rng = self._rng
         ids, counts = np.unique(seg[seg >= 0], return_counts=True)
         out: list[Detection] = []
+        missed = swapped = false = 0
         for iid, count in zip(ids.tolist(), counts.tolist(), strict=True):
             label = self._labels.get(int(iid))
             if label is None or count < n.min_mask_pixels:
@@ -97,18 +101,24 @@ class SegmentationDetector:
             miss = rng.random() < n.miss_probability
             swaps = [rng.random() < c.probability for c in n.confusions]
             score = float(rng.uniform(*n.score_range))
+            true_label = label
             for conf, hit in zip(n.confusions, swaps, strict=True):
                 if hit and conf.from_label == label:
                     label = conf.to_label
                     break
+            if miss and self._wanted(label, labels):
+                missed += 1
             if miss or not self._wanted(label, labels):
                 continue
+            swapped += label != true_label
             mask = seg == iid
             out.append(Detection(label, score, mask, int(iid), _box(mask)))
         for _ in range(int(rng.poisson(n.false_positive_rate_per_frame))):
             det = self._false_positive(frame)
             if self._wanted(det.label, labels):
                 out.append(det)
+                false += 1
+        self.last_effects = {"missed": missed, "swapped": swapped, "false": false}
         return out
 
     def _false_positive(self, frame: RgbdFrame) -> Detection:

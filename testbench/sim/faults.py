@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import zlib
+from collections import Counter
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -89,6 +90,42 @@ class FaultSchedule:
     def __init__(self, faults: Iterable[Any] = (), seed: int = 0) -> None:
         self.faults: tuple[Fault, ...] = tuple(Fault.from_any(f) for f in faults)
         self.seed = int(seed)
+        # what each fault did, by effect name (frames_dropped, ...), counted by its consumers
+        self.effects: tuple[Counter[str], ...] = tuple(Counter() for _ in self.faults)
+
+    def note(self, fault_type: str, t_s: float, effect: str, count: int = 1, **match: Any) -> None:
+        """Count `count` of `effect` for every fault of `fault_type` active at t_s whose params
+        equal `match` (sensor="camera"): what the fault did, for the run's `faults` list."""
+        if count <= 0:
+            return
+        for fault, effects in zip(self.faults, self.effects, strict=True):
+            if fault.type != fault_type or not fault.active_at(t_s):
+                continue
+            if all(fault.params.get(k) == v for k, v in match.items()):
+                effects[effect] += count
+
+    def active_indices(self, t_s: float) -> frozenset[int]:
+        """Indices (file order) of the faults active at t_s."""
+        return frozenset(i for i, f in enumerate(self.faults) if f.active_at(t_s))
+
+    def report(self, end_s: float) -> list[dict[str, Any]]:
+        """One entry per scenario fault for result.json: type, start_s, end_s (the end of its
+        window or of the run, None when the run ended before it began), its parameters and the
+        counts of what it did."""
+        out: list[dict[str, Any]] = []
+        for fault, effects in zip(self.faults, self.effects, strict=True):
+            began = fault.start_s < end_s
+            window_end = end_s if fault.duration_s is None else fault.start_s + fault.duration_s
+            out.append(
+                {
+                    "type": fault.type,
+                    "start_s": fault.start_s,
+                    "end_s": round(min(window_end, end_s), 6) if began else None,
+                    "params": {k: _json_value(v) for k, v in fault.params.items()},
+                    "effects": dict(sorted(effects.items())),
+                }
+            )
+        return out
 
     def active(self, fault_type: str, t_s: float) -> list[Mapping[str, Any]]:
         """Params of every fault of `fault_type` active at simulated time t_s (file order)."""
@@ -131,3 +168,10 @@ class FaultSchedule:
         Each consumer draws from its own stream, so adding draws in one does not change another.
         """
         return np.random.default_rng(derive_seed(self.seed, consumer))
+
+
+def _json_value(value: Any) -> Any:
+    """A fault parameter as JSON holds it (tuples of forces as lists)."""
+    if isinstance(value, tuple | list):
+        return [_json_value(v) for v in value]
+    return value

@@ -94,6 +94,7 @@ class SimPoseSensor:
             k = self.settings.drift_per_m
             if self._faults.faults:
                 k += self._faults.total("odometry_drift", now_s, "per_m")
+                self._faults.note("odometry_drift", now_s, "drifting_steps")
             if k > 0.0:
                 b0, b1 = self._budget, self._budget + k * ds
                 self._budget = b1
@@ -110,6 +111,8 @@ class SimPoseSensor:
         self._stamp_s = now_s
         self._twist = twist
         self._latest = None
+        if self._faults.faults and self._faults.sensor_stopped("pose", now_s):
+            self._faults.note("sensor_stop", now_s, "samples_withheld", sensor="pose")
 
     def _compose(self) -> PoseStamped:
         odom_true = self._start_inv.compose(self._last_true)

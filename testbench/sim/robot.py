@@ -121,6 +121,8 @@ class SimBase:
     def set_command(self, twist: Twist, now_s: float) -> None:
         """Command a body-frame twist; it takes effect after any command_latency fault."""
         latency = self._faults.total("command_latency", now_s, "latency_s")
+        if latency > 0.0:
+            self._faults.note("command_latency", now_s, "commands_delayed")
         self._cmd_queue.append((now_s + max(0.0, latency), self._clamp(twist)))
 
     def _clamp(self, twist: Twist) -> Twist:
@@ -169,6 +171,7 @@ class SimBase:
         p.resetBaseVelocity(self.body, (vx_new, vy_new, 0.0), (0.0, 0.0, wz), physicsClientId=cid)
         fx, fy, fz = self._faults.push_force_n(now_s)
         if fx or fy or fz:
+            self._faults.note("push", now_s, "steps_pushed")
             com = (pos[0], pos[1], self.robot.mass.body_com_z_m)
             p.applyExternalForce(
                 self.body, -1, (fx, fy, fz), com, p.WORLD_FRAME, physicsClientId=cid
