@@ -25,6 +25,8 @@ from testbench.errors import RuntimeFault
 from testbench.robot_model import RobotModel, find_robot
 from testbench.runner.context import EpisodeContext, build_context
 from testbench.runner.expectations import unmet_expectations
+from testbench.runner.failure import classify_failure
+from testbench.runner.failure_inputs import agent_events, agent_state, failure_facts
 from testbench.runner.metrics import episode_metrics
 from testbench.runner.result import Result
 from testbench.runner.sensor_silence import silent_sensor
@@ -73,6 +75,9 @@ class EpisodeTrace:
     agent_stopped: bool = False
     # one (world x, y, what was hit) per counted collision, where the contact began
     collisions: list[tuple[float, float, str]] = field(default_factory=list)
+    # the agent's events and its search state at the end (testbench.runner.failure_inputs)
+    events: list[dict[str, Any]] = field(default_factory=list)
+    agent_state: dict[str, Any] | None = None
 
 
 def run_episode(
@@ -114,6 +119,7 @@ def run_episode(
                 trace.planning_ms = [float(v) for v in solves]
         finally:
             base.close()
+            trace.events, trace.agent_state = agent_events(agent), agent_state(agent)
     finally:
         sim_time_s = sim.now_s()
         collisions = sim.collisions
@@ -279,6 +285,12 @@ def episode_result(
         final_xy=[float(path[-1, 0]), float(path[-1, 1])],
         sim_rtf=sim_time_s / wall_time_s if wall_time_s > 0 else 0.0,
         fault=trace.fault,
+    )
+    result.failure = classify_failure(
+        result.to_json_dict(),
+        trace.events,
+        trace.agent_state,
+        failure_facts(ctx, trace.path_xy, trace.stamps_s),
     )
     failures = unmet_expectations(scenario.expect, result)
     result.expect_met = not failures

@@ -1,7 +1,8 @@
 """The result of one episode: what `result.json` holds (all keys lower-case, SI units).
 
 Contract keys (design.md): scenario, seed, success, ne, osr, spl, ndtw, sdtw, path_length,
-collisions, stop_reason, sim_time_s, wall_time_s, planning_ms_median, planning_ms_p95.
+collisions, stop_reason, sim_time_s, wall_time_s, planning_ms_median, planning_ms_p95, and
+(second round) failure.
 Timing fields differ between runs of the same seed; everything else is reproducible.
 """
 
@@ -50,6 +51,8 @@ class Result:
     out_dir: str = ""
     # The simulated detector's TP/FN/FP per class against the ground truth (None without one).
     detector_stats: dict[str, Any] | None = None
+    # Why the run failed, {cause, stage, node} (testbench.runner.failure); None on success.
+    failure: dict[str, Any] | None = None
 
     def to_json_dict(self) -> dict[str, Any]:
         return {k: _finite(v) for k, v in asdict(self).items()}
