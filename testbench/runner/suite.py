@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from testbench.errors import BadInputError, ScenarioError
+from testbench.runner.failure import failure, failure_counts
 
 if TYPE_CHECKING:
     from testbench.runner.engines import Engine
@@ -85,6 +86,7 @@ class Summary:
             "engine": self.engine,
             "retried": [_run_ref(r, "retried") for r in self.runs if r.get("retried")],
             "errors": [_run_ref(r, "expect_failures") for r in self.runs if r.get("error")],
+            "failures_by_cause": failure_counts(self.runs),
             "runs": self.runs,
         }
 
@@ -215,6 +217,7 @@ def error_row(job: SuiteJob, reason: str, detail: str = "") -> dict[str, Any]:
         "expect_met": False,
         "expect_failures": [reason],
         "error": detail or reason,
+        "failure": failure("fault"),  # no result: the run itself failed
     }
 
 
@@ -329,11 +332,12 @@ def summary_markdown(summary: Summary) -> str:
         f"NE {summary.ne:.2f} m, OSR {summary.osr:.2f}, nDTW {summary.ndtw:.2f}, "
         f"SDTW {summary.sdtw:.2f}.",
         "",
+        *_failure_lines(summary),
         *_expecting_lines(summary),
         *_engine_lines(summary),
         "| scenario | seed | agent | success | NE (m) | SPL | nDTW | collisions | stop | "
-        "expectation |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "failure | expectation |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for r in summary.runs:
         outcome = verdict(r)
@@ -349,9 +353,29 @@ def summary_markdown(summary: Summary) -> str:
             f"{'yes' if r.get('success') else 'no'} | "
             f"{'-' if ne is None else f'{float(ne):.2f}'} | {float(r.get('spl') or 0):.2f} | "
             f"{float(r.get('ndtw') or 0):.2f} | {r.get('collisions', '-')} | "
-            f"{r.get('stop_reason', '-')} | {text} |"
+            f"{r.get('stop_reason', '-')} | {_failure_text(r)} | {text} |"
         )
     return "\n".join(lines) + "\n"
+
+
+def _failure_lines(summary: Summary) -> list[str]:
+    """The "failures by cause" table (nothing when no run failed)."""
+    counts = failure_counts(summary.runs)
+    if not counts:
+        return []
+    rows = [f"| {cause} | {n} |" for cause, n in counts.items()]
+    return ["Failures by cause:", "", "| cause | runs |", "| --- | --- |", *rows, ""]
+
+
+def _failure_text(row: dict[str, Any]) -> str:
+    """`cause (node, stage N)` of a failed run, `-` for a success."""
+    found = row.get("failure")
+    if not found:
+        return "-"
+    where = [str(found["node"])] if found.get("node") else []
+    if found.get("stage") is not None:
+        where.append(f"stage {found['stage']}")
+    return f"{found.get('cause')}" + (f" ({', '.join(where)})" if where else "")
 
 
 def _expecting_lines(summary: Summary) -> list[str]:
