@@ -61,6 +61,8 @@ def print_result_table(result: Result, stream: TextIO) -> None:
     from rich.console import Console
     from rich.table import Table
 
+    from testbench.runner.failure import describe_failure
+
     title = f"{result.scenario} (seed {result.seed}, agent {result.agent}, base {result.base})"
     table = Table(title=title)
     table.add_column("metric")
@@ -90,6 +92,8 @@ def print_result_table(result: Result, stream: TextIO) -> None:
         ),
         ("expectation", "met" if result.expect_met else "; ".join(result.expect_failures)),
     ]
+    if result.failure:
+        rows.insert(2, ("failure", describe_failure(result.failure)))
     if result.fault:
         rows.insert(2, ("fault", result.fault))
     for key, value in rows:

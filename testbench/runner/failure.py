@@ -230,6 +230,16 @@ def _stage(state: Mapping[str, Any], name: str) -> int | None:
     return int(stage) if stage is not None else None
 
 
+def describe_failure(found: Mapping[str, Any] | None) -> str:
+    """`cause (node, stage N)` of a failure, `-` for none."""
+    if not found:
+        return "-"
+    where = [str(found["node"])] if found.get("node") else []
+    if found.get("stage") is not None:
+        where.append(f"stage {found['stage']}")
+    return f"{found.get('cause')}" + (f" ({', '.join(where)})" if where else "")
+
+
 def failure_counts(rows: Sequence[Mapping[str, Any]]) -> dict[str, int]:
     """How many rows failed for each cause (causes in FAILURE_CAUSES order, zeros left out)."""
     counts = {cause: 0 for cause in FAILURE_CAUSES}

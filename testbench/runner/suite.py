@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from testbench.errors import BadInputError, ScenarioError
-from testbench.runner.failure import failure, failure_counts
+from testbench.runner.failure import describe_failure, failure, failure_counts
 
 if TYPE_CHECKING:
     from testbench.runner.engines import Engine
@@ -353,7 +353,7 @@ def summary_markdown(summary: Summary) -> str:
             f"{'yes' if r.get('success') else 'no'} | "
             f"{'-' if ne is None else f'{float(ne):.2f}'} | {float(r.get('spl') or 0):.2f} | "
             f"{float(r.get('ndtw') or 0):.2f} | {r.get('collisions', '-')} | "
-            f"{r.get('stop_reason', '-')} | {_failure_text(r)} | {text} |"
+            f"{r.get('stop_reason', '-')} | {describe_failure(r.get('failure'))} | {text} |"
         )
     return "\n".join(lines) + "\n"
 
@@ -365,17 +365,6 @@ def _failure_lines(summary: Summary) -> list[str]:
         return []
     rows = [f"| {cause} | {n} |" for cause, n in counts.items()]
     return ["Failures by cause:", "", "| cause | runs |", "| --- | --- |", *rows, ""]
-
-
-def _failure_text(row: dict[str, Any]) -> str:
-    """`cause (node, stage N)` of a failed run, `-` for a success."""
-    found = row.get("failure")
-    if not found:
-        return "-"
-    where = [str(found["node"])] if found.get("node") else []
-    if found.get("stage") is not None:
-        where.append(f"stage {found['stage']}")
-    return f"{found.get('cause')}" + (f" ({', '.join(where)})" if where else "")
 
 
 def _expecting_lines(summary: Summary) -> list[str]:
