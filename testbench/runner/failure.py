@@ -85,7 +85,7 @@ def classify_failure(
     if result.get("success"):
         return None
     stop = str(result.get("stop_reason") or "")
-    if stop == "fault":
+    if stop in ("fault", "interrupted"):  # interrupted: a run on the robot stopped by a signal
         return failure("fault")
     state = dict(tree_state or {})
     agent = str(result.get("agent") or "")

@@ -7,12 +7,14 @@ testbench.runner.failure stays a pure function.
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from testbench.runner.context import EpisodeContext
 from testbench.runner.failure import FailureFacts, TruthObject
+
+if TYPE_CHECKING:
+    from testbench.runner.context import EpisodeContext
 
 
 def agent_events(agent: Any) -> list[dict[str, Any]]:
@@ -50,10 +52,12 @@ def agent_state(agent: Any) -> dict[str, Any] | None:
 def failure_facts(
     ctx: EpisodeContext, path_xy: list[tuple[float, float]], stamps_s: list[float]
 ) -> FailureFacts:
-    """The goal and the layout's objects in the odom frame, and the robot's path (t_s, x, y)."""
+    """The goal and the layout's objects in the odom frame, and the robot's path (t_s, x, y).
+    On the robot there is no layout (an OdomContext): no objects, so no wrong_instance."""
     goal = ctx.world_to_odom(np.asarray(ctx.goal_xy, dtype=float).reshape(1, 2))[0]
+    layout = getattr(ctx, "layout", None)
     objects = []
-    for obj in ctx.layout.objects:
+    for obj in layout.objects if layout is not None else ():
         xy = ctx.world_to_odom(np.asarray(obj.centre_xy, dtype=float).reshape(1, 2))[0]
         radius = 0.5 * math.hypot(float(obj.size_m[0]), float(obj.size_m[1]))
         for label in {obj.label, obj.class_name}:

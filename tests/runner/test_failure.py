@@ -80,6 +80,8 @@ def test_success_has_no_failure() -> None:
 def test_fault() -> None:
     got = classify_failure(result("fault"), [], tree([], []), FACTS)
     assert got == {"cause": "fault", "stage": None, "node": None}
+    got = classify_failure(result("interrupted"), [], tree([], []), FACTS)
+    assert got is not None and got["cause"] == "fault"
 
 
 def test_room_not_located() -> None:

@@ -9,6 +9,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -16,6 +17,7 @@ from gcvln.ports import Agent
 from gcvln.types import FloatArray, Observation, Pose2D, PoseStamped, Stop, Twist
 from testbench.errors import RuntimeFault, SensorFault
 from testbench.runner.episode import Progress
+from testbench.runner.failure_inputs import agent_events, agent_state
 from testbench.runner.on_robot.adapters import zero
 from testbench.runner.on_robot.camera_mount import camera_pose
 from testbench.runner.on_robot.devices import Devices
@@ -63,6 +65,9 @@ class DriveTrace:
     held_still_steps: int = 0
     final_command: Twist = field(default_factory=Twist)
     settle_s: float = 0.0  # how long the base took to come to rest after the zero
+    # the agent's events and search state at the end (testbench.runner.failure_inputs)
+    events: list[dict[str, Any]] = field(default_factory=list)
+    agent_state: dict[str, Any] | None = None
 
     @property
     def path_xy(self) -> FloatArray:
@@ -181,6 +186,7 @@ def drive(
         zero(base)
         trace.final_command = getattr(base, "commanded", Twist())
         trace.duration_s = clock.now_s() - t0
+        trace.events, trace.agent_state = agent_events(agent), agent_state(agent)
     _settle(devices, task, trace, settings, waiter, t0)
     return trace
 

@@ -44,6 +44,8 @@ def on_robot_result(
         stop_reason=trace.stop_reason,
         fault=trace.fault,
         agent_stopped=trace.agent_stopped,
+        events=trace.events,
+        agent_state=trace.agent_state,
     )
     result = episode_result(
         scenario,
