@@ -76,7 +76,7 @@ class Distance(Claim):
 
 @dataclass(frozen=True)
 class Passes(Claim):
-    """The route passes `obj` (within about a metre, not at its ends), on `side` if given."""
+    """The route passes `obj` (within 1.5 m, not at its ends), on `side` if given."""
 
     obj: str
     side: str | None = None

@@ -68,7 +68,7 @@ ClaimMaker = Callable[[str], list[c.Claim]]
 
 # How much each style likes each way of saying things.
 _STYLE = {
-    "stepwise": {"turn": 0.9, "ordinal": 0.9, "pass": 0.25, "distance": 0.1, "near": 0.3},
+    "stepwise": {"turn": 0.9, "ordinal": 0.9, "pass": 0.35, "distance": 0.1, "near": 0.3},
     "landmark": {"turn": 0.5, "ordinal": 0.4, "pass": 0.85, "distance": 0.05, "near": 0.9},
     "metric": {"turn": 0.8, "ordinal": 0.5, "pass": 0.2, "distance": 0.9, "near": 0.3},
     "goal": {"turn": 0.6, "ordinal": 0.7, "pass": 0.3, "distance": 0.2, "near": 0.5},
@@ -170,10 +170,10 @@ class _Writer:
                 f"with the {word} on your {p.side}, keep going",
             ))
             return [_Clause(text, [c.Passes(text, name, p.side), *_named(text, names)])]
-        text = self.draw.choice((
-            f"walk past the {word}", f"go past the {word}", f"pass the {word}",
-            f"continue past the {word}",
-        ))
+        forms = [f"walk past the {word}", f"go past the {word}", f"pass the {word}"]
+        if leg.entry is not None:
+            forms.append(f"continue past the {word}")
+        text = self.draw.choice(forms)
         return [_Clause(text, [c.Passes(text, name, None), *_named(text, names)])]
 
     def turn_clause(self, at: str, toward: str, angle: float) -> _Clause | None:

@@ -28,9 +28,10 @@ from testbench.world.layout import Layout
 
 GOAL_OFFSET_M = 0.6  # from an object's face to the goal point in front of it
 SAMPLE_M = 0.05
-PASS_REACH_M = 1.0  # an object this close to the path is passed
+PASS_REACH_M = 1.5  # an object this close to the path is passed
 ORDINAL_BAND_M = 0.8  # a door this close (along the hallway) to where one enters is ambiguous
 END_REACH_M = 1.5
+NEAR_DOOR_M = 1.4  # an object this close to a doorway's centre marks it
 LARGE_OBJECT_M = 1.5  # a goal beside an object this long gets the larger radius
 
 # Objects an instruction may end on, and those with a front a person would stand at.
@@ -568,7 +569,7 @@ def near_door_landmark(world: World, leg: Leg, door: int) -> int | None:
         if sum(1 for k in room_items if world.items[k].cls == item.cls) != 1:
             continue
         dist = item.footprint.distance_to(d.at)
-        if dist > 1.2:
+        if dist > NEAR_DOOR_M:
             continue
         others = [world.building.doors[j].at for j in world.doors_of(leg.room) if j != door]
         if any(item.footprint.distance_to(o) < dist + 1.0 for o in others):
@@ -595,7 +596,9 @@ def plan_route(world: World, draw: Draw, tries: int = 60) -> Route | None:
     if not goal_rooms:
         return None
     spaces = world.building.spaces
-    wanted = min(draw.weighted(LEG_WEIGHTS), 2 * len(spaces))
+    wanted = draw.weighted(LEG_WEIGHTS)
+    longest = max(max(world.hops(r).values()) for r in world.building.rooms)
+    wanted = min(wanted, longest)
     fallback: Route | None = None
     for attempt in range(tries):
         goal_room = world.building.room(draw.choice(goal_rooms))
@@ -610,7 +613,9 @@ def plan_route(world: World, draw: Draw, tries: int = 60) -> Route | None:
         if wanted == 1 or len(spaces) == 1:
             start_room = goal_room
         elif fits and attempt < tries // 2:
-            start_room = draw.choice(fits)
+            # Of a few rooms as many doors away, the farthest: routes of some length.
+            picks = [draw.choice(fits) for _ in range(3)]
+            start_room = max(picks, key=lambda r: math.dist(r.rect.centre, goal_room.rect.centre))
         else:
             others = [s for s in spaces if s != goal_room.space]
             space = draw.choice(others)

@@ -328,7 +328,7 @@ def _passed(t: Truth, name: str) -> tuple[float, float, XY, XY]:
 def _passes(t: Truth, cl: c.Claim) -> None:
     assert isinstance(cl, c.Passes)
     d, s, p, direction = _passed(t, cl.obj)
-    assert d <= 1.1, f"{cl.text!r}: the path keeps {d:.2f} m from {cl.obj}"
+    assert d <= 1.6, f"{cl.text!r}: the path keeps {d:.2f} m from {cl.obj}"
     assert 0.3 < s < t.length_m - 0.5, f"{cl.text!r}: {cl.obj} is at the route's end"
     if cl.side is not None:
         centre = t.obj(cl.obj).centre_xy
@@ -341,7 +341,7 @@ def _between(t: Truth, cl: c.Claim) -> None:
     sides = []
     for name in (cl.a, cl.b):
         d, _, p, direction = _passed(t, name)
-        assert d <= 1.1, f"{cl.text!r}: the path keeps {d:.2f} m from {name}"
+        assert d <= 1.6, f"{cl.text!r}: the path keeps {d:.2f} m from {name}"
         centre = t.obj(name).centre_xy
         sides.append(_angle(direction, (centre[0] - p[0], centre[1] - p[1])) > 0)
     assert sides[0] != sides[1], f"{cl.text!r}: both on one side"
