@@ -32,6 +32,7 @@ from testbench.generate.route import (
     bearing_word,
     counted_doors,
     entry_point,
+    goal_between,
     hallway,
     heading_in,
     near_door_landmark,
@@ -84,6 +85,8 @@ class _Writer:
         self.draw = draw
         self.uses = {r.use for r in world.building.rooms}
         self.named_room: str | None = None  # the room the last clause put the reader in
+        self._room_words: dict[str, str] = {}
+        self._object_words: dict[int, tuple[str, str]] = {}
 
     # -- words ---------------------------------------------------------------------------
 
@@ -91,14 +94,20 @@ class _Writer:
         return self.draw.chance(self.likes[what])
 
     def room_word(self, room: Room) -> str:
-        return self.draw.choice(room_words(room.use, self.uses))
+        """A word for the room, the same each time the instruction names it."""
+        if room.space not in self._room_words:
+            self._room_words[room.space] = self.draw.choice(room_words(room.use, self.uses))
+        return self._room_words[room.space]
 
     def obj(self, index: int) -> tuple[str, c.Names | None]:
-        """'the sofa' (a word for object `index`) and the claim that the word names it."""
-        item = self.world.items[index]
-        room_use = self.world.building.room(item.room).use
-        word = self.draw.choice(object_words(item, room_use))
-        shown = "TV" if word == "tv" and self.draw.chance(0.6) else word
+        """A word for object `index` (the same each time) and the claim that it names it."""
+        if index not in self._object_words:
+            item = self.world.items[index]
+            room_use = self.world.building.room(item.room).use
+            word = self.draw.choice(object_words(item, room_use))
+            shown = "TV" if word == "tv" and self.draw.chance(0.6) else word
+            self._object_words[index] = (shown, word)
+        shown, word = self._object_words[index]
         return shown, c.Names("", self.world.names[index], word)
 
     def ref(self, leg: Leg) -> str:
@@ -318,15 +327,18 @@ class _Writer:
         self.named_room = nxt.name
         return [_Clause(text, [c.InRoom(text, nxt.name, word, "enter")])]
 
-    def hallway_leg(self, leg: Leg, hall: Hallway) -> list[_Clause] | None:
+    def hallway_leg(self, leg: Leg, hall: Hallway, via: Leg | None = None
+                    ) -> list[_Clause] | None:
+        """Along a hallway leg; `via`: the corner of an L-hallway the route only cuts across
+        before this leg (the turn is then from where the route came into the corner)."""
         room = leg.room
         room_name = room.name
         along = f"along:{room_name}"
-        ref = self.ref(leg)
+        ref = self.ref(via or leg)
         clauses: list[_Clause] = []
         # Which way along the hallway (through an L-hallway's corner the last stage said).
-        heading = heading_in(self.route, leg)
-        if leg.entry is not None and self.world.is_junction(leg.entry.door):
+        heading = heading_in(self.route, via or leg)
+        if via is None and leg.entry is not None and self.world.is_junction(leg.entry.door):
             heading = hall.axis
         angle = math.degrees(math.atan2(heading[0] * hall.axis[1] - heading[1] * hall.axis[0],
                                         heading[0] * hall.axis[0] + heading[1] * hall.axis[1]))
@@ -338,7 +350,7 @@ class _Writer:
                 return None
         walks = [f"walk down the {word}", f"go down the {word}", f"head down the {word}",
                  f"go along the {word}", f"follow the {word}"]
-        if leg.entry is not None or turn is not None:
+        if (via or leg).entry is not None or turn is not None:
             walks.append(f"continue down the {word}")
         walk = self.draw.choice(walks)
         walk_claim = c.InRoom("", room_name, word, "walk")
@@ -353,7 +365,8 @@ class _Writer:
                 clauses.append(_Clause(walk, [_with_text(walk_claim, walk)]))
         else:
             claims: list[c.Claim] = [_with_text(walk_claim, walk)]
-            if leg.entry is None or not self.world.is_junction(leg.entry.door):
+            if via is not None or leg.entry is None or not self.world.is_junction(
+                    leg.entry.door):
                 claims.append(c.Turn(walk, ref, along, "straight"))
             clauses.append(_Clause(walk, claims))
         self.named_room = room_name
@@ -388,7 +401,7 @@ class _Writer:
         ident = self.hallway_exit(leg, hall, door, nxt)
         if ident is None:
             return None
-        n = round(abs(hall.exit_along - hall.entry_along))
+        n = round(leg.exit.s_m - (via or leg).s0_m)  # the walk, as the reader counts it
         if n >= 2 and self.like("distance"):
             spoken = metres(self.draw, n)
             if self.draw.chance(0.5):
@@ -501,13 +514,17 @@ class _Writer:
             claims += [_with_text(cl, text) for cl in enter_claim]
         return [_Clause(text, claims)]
 
-    def final_leg(self, leg: Leg) -> list[_Clause]:
+    def final_leg(self, leg: Leg, via: Leg | None = None) -> list[_Clause]:
+        """To the goal in the last room; `via` as for hallway_leg."""
         route = self.route
         goal = route.goal
-        origin, heading = entry_point(route, leg), heading_in(route, leg)
-        ref = self.ref(leg)
+        start_leg = via or leg
+        origin, heading = entry_point(route, start_leg), heading_in(route, start_leg)
+        ref = self.ref(start_leg)
         clauses: list[_Clause] = []
-        if leg.entry is not None and self.named_room != leg.room.name and self.draw.chance(0.6):
+        through_corner = leg.entry is not None and self.world.is_junction(leg.entry.door)
+        if (leg.entry is not None and not through_corner and self.named_room != leg.room.name
+                and self.draw.chance(0.6)):
             word = self.room_word(leg.room)
             text = self.draw.choice((f"go into the {word}", f"enter the {word}",
                                      f"walk into the {word}"))
@@ -519,13 +536,24 @@ class _Writer:
                 clauses.append(turn)
         clauses += self.passes(leg)
         if self.like("distance"):
-            n = round(leg.s1_m - leg.s0_m)
+            n = round(leg.s1_m - start_leg.s0_m)
             if n >= 2:
                 spoken = metres(self.draw, n)
                 text = self.draw.choice((f"walk about {spoken}", f"go forward about {spoken}",
                                          f"walk roughly {spoken}", f"move ahead {spoken}"))
                 clauses.append(_Clause(text, [c.Distance(text, ref, "goal", float(n))]))
         clauses.append(self.stop_clause())
+        if (leg.entry is not None and not through_corner and self.named_room == leg.room.name
+                and self.draw.chance(0.3)):
+            # "Once inside, turn left ..." after the clause that took the reader in.
+            word = self.room_word(leg.room)
+            lead = self.draw.choice(("once inside, ", f"in the {word}, ", f"once in the {word}, "))
+            first = clauses[0]
+            text = lead + first.text
+            claims = [_with_text(cl, text) for cl in first.claims]
+            if word in lead:
+                claims.append(c.InRoom(text, leg.room.name, word, "walk"))
+            clauses[0] = _Clause(text, claims)
         return clauses
 
     def stop_clause(self, prefix: str = "") -> _Clause:
@@ -542,6 +570,16 @@ class _Writer:
         elif relation == "on":
             forms = [f"stop on the {word}", f"wait on the {word}", f"stand on the {word}"]
         else:
+            other = goal_between(self.world, self.route)
+            if other is not None and self.draw.chance(0.5):
+                ow, onames = self.obj(other)
+                verb = self.draw.choice(("stop", "wait", "stand"))
+                text = prefix + self.draw.choice((f"{verb} between the {word} and the {ow}",
+                                                  f"{verb} between the {ow} and the {word}"))
+                return _Clause(text, [
+                    c.Between(text, name, self.world.names[other], "goal"),
+                    c.Stop(text, name, relation), *_named(text, onames, names),
+                ])
             forms = [f"stop next to the {word}", f"wait by the {word}",
                      f"stop beside the {word}", f"stand next to the {word}",
                      f"stop near the {word}", f"stop when you reach the {word}",
@@ -554,14 +592,21 @@ class _Writer:
     def stepwise(self) -> list[list[_Clause]] | None:
         stages: list[list[_Clause]] = []
         legs = self.route.legs
-        for leg in legs:
+        via: Leg | None = None
+        for k, leg in enumerate(legs):
             if leg.exit is None:
-                stages.append(self.final_leg(leg))
+                stages.append(self.final_leg(leg, via))
                 break
             hall = hallway(self.world, self.route, leg)
-            clauses = self.hallway_leg(leg, hall) if hall is not None else self.leave_room(leg)
-            if clauses is None:
-                return None
+            if hall is None and self.world.is_junction(leg.exit.door):
+                nxt = legs[k + 1]
+                if nxt.exit is None or hallway(self.world, self.route, nxt) is not None:
+                    via = leg  # only the corner of an L-hallway: one hallway to the reader
+                    continue
+            clauses = (
+                self.hallway_leg(leg, hall, via) if hall is not None else self.leave_room(leg)
+            )
+            via = None
             if not clauses:
                 return None
             stages.append(clauses)
@@ -630,7 +675,7 @@ def _between_pair(found: Sequence[Passed]) -> tuple[Passed, Passed] | None:
         for b in found:
             if a.item >= b.item or a.side is None or b.side is None or a.side == b.side:
                 continue
-            if abs(a.s_m - b.s_m) <= 1.2 and a.distance_m <= 1.0 and b.distance_m <= 1.0:
+            if abs(a.s_m - b.s_m) <= 1.5 and a.distance_m <= 1.5 and b.distance_m <= 1.5:
                 return (a, b) if a.s_m <= b.s_m else (b, a)
     return None
 

@@ -556,6 +556,37 @@ def passed_objects(world: World, route: Route, leg: Leg) -> list[Passed]:
     return out
 
 
+def goal_between(world: World, route: Route) -> int | None:
+    """An object on the far side of the goal from the goal's object, both close: the goal lies
+    between them (the only one of its class in the room; None when there is none)."""
+    goal = route.goal
+    g = goal.point
+    target = world.items[goal.item]
+    room_items = world.items_in(world.building.room(target.room))
+    pa = _closest(target.footprint, g)
+    if math.dist(pa, g) > 1.0:
+        return None
+    best: tuple[float, int] | None = None
+    for i in room_items:
+        item = world.items[i]
+        if i == goal.item or not item.blocks or item.cls in ("picture", "rug", target.cls):
+            continue
+        if sum(1 for k in room_items if world.items[k].cls == item.cls) != 1:
+            continue
+        pb = _closest(item.footprint, g)
+        dist = math.dist(pb, g)
+        if dist > 1.3 or dist == 0:
+            continue
+        angle = abs(math.degrees(signed_angle(sub(pa, g), sub(pb, g))))
+        if angle >= 150 and (best is None or dist < best[0]):
+            best = (dist, i)
+    return None if best is None else best[1]
+
+
+def _closest(box: Rect, p: XY) -> XY:
+    return (min(max(p[0], box.x0), box.x1), min(max(p[1], box.y0), box.y1))
+
+
 def near_door_landmark(world: World, leg: Leg, door: int) -> int | None:
     """An object of the leg's room right beside a doorway (the only one of its class there,
     the doorway the nearest of the room's to it)."""

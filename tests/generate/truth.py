@@ -336,8 +336,21 @@ def _passes(t: Truth, cl: c.Claim) -> None:
         assert (a > 0) == (cl.side == "left"), f"{cl.text!r}: {cl.obj} is at {a:.0f} degrees"
 
 
+def _closest(polygon: Sequence[XY], p: XY) -> XY:
+    xs, ys = [q[0] for q in polygon], [q[1] for q in polygon]
+    return (min(max(p[0], min(xs)), max(xs)), min(max(p[1], min(ys)), max(ys)))
+
+
 def _between(t: Truth, cl: c.Claim) -> None:
     assert isinstance(cl, c.Between)
+    if cl.where == "goal":
+        g = t.goal
+        pa, pb = (_closest(t.obj(n).footprint, g) for n in (cl.a, cl.b))
+        for name, p in ((cl.a, pa), (cl.b, pb)):
+            assert math.dist(p, g) <= 1.4, f"{cl.text!r}: {name} is {math.dist(p, g):.2f} m away"
+        a = abs(_angle((pa[0] - g[0], pa[1] - g[1]), (pb[0] - g[0], pb[1] - g[1])))
+        assert a >= 140, f"{cl.text!r}: the two are {a:.0f} degrees apart seen from the goal"
+        return
     sides = []
     for name in (cl.a, cl.b):
         d, _, p, direction = _passed(t, name)
@@ -499,7 +512,15 @@ def unidentified_doors(t: Truth, claims: Sequence[c.Claim]) -> list[str]:
     out = []
     for name in crossed_doors(t):
         if t.is_junction(t.door(name)):
-            if not any(isinstance(cl, c.AtEnd) and cl.door == name for cl in claims):
+            # The corner of an L-shaped hallway: said as its end, or as a turn into its far leg.
+            far = [r.name for r in t.door_rooms(t.door(name))]
+            if any(r.contains(t.goal) for r in t.door_rooms(t.door(name))):
+                continue  # the goal is along the hallway's other leg
+            if not any(
+                (isinstance(cl, c.AtEnd) and cl.door == name)
+                or (isinstance(cl, c.Turn) and cl.toward in {f"along:{r}" for r in far})
+                for cl in claims
+            ):
                 out.append(name)
             continue
         ok = any(
