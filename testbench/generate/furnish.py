@@ -263,9 +263,13 @@ class RoomFurnisher:
             return None
         length, depth, _ = default_catalogue().get(cls).size_m
         area = region or self.interior
-        corners = self.draw.shuffled(
+        i = self.interior
+        corners = [
+            (x, y) for x, y in
             [(area.x0, area.y0), (area.x1, area.y0), (area.x0, area.y1), (area.x1, area.y1)]
-        )
+            if x in (i.x0, i.x1) and y in (i.y0, i.y1)  # a zone's inner edges have no walls
+        ]
+        corners = self.draw.shuffled(corners)
         for cx, cy in corners:
             for slide in (0.0, 0.6, 1.2):
                 sx = 1 if cx == area.x0 else -1

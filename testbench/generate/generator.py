@@ -41,6 +41,13 @@ from testbench.world.layout import Layout
 log = logging.getLogger(__name__)
 
 GENERATOR_VERSION = 1
+PLAN_WORDS = {
+    "corridor": "a hallway",
+    "l_hall": "an L-shaped hallway",
+    "open_plan": "an open-plan living area",
+    "hall": "an entrance hall",
+    "pair": "two rooms",
+}
 MAX_ATTEMPTS = 60
 BUILDING_DRAWS = 30
 
@@ -181,11 +188,12 @@ def _file_text(
         + (f" ({style})" if options.style == "mixed" else "")
         + ". The same command gives the same file.",
     ]
+    stages = instruction.stages
     description = (
-        f"{b.kind.capitalize()}, {b.shape.replace('_', ' ')} plan, {len(b.spaces)} rooms: "
-        f"from the {start_room.use.replace('_', ' ')} to the "
-        f"{goal_item.cls.replace('_', ' ')} in the {route.legs[-1].room.use.replace('_', ' ')} "
-        f"({len(route.legs)} rooms on the way, {instruction.stages} stages)."
+        f"{b.kind.capitalize()} with {PLAN_WORDS[b.shape]}, {len(b.spaces)} rooms: from the "
+        f"{start_room.use.replace('_', ' ')} to the {goal_item.cls.replace('_', ' ')} in the "
+        f"{route.legs[-1].room.use.replace('_', ' ')}, a route through {len(route.legs)} "
+        f"room{'s' if len(route.legs) > 1 else ''}, {stages} stage{'s' if stages > 1 else ''}."
     )
     length = route.length_m
     return scenario_text(

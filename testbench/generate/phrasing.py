@@ -144,11 +144,16 @@ class _Writer:
             self.world.other_room(d, leg.room)
             for d in self.world.doors_of(leg.room)
         ]
-        for word in self.draw.shuffled(room_words(target.use, self.uses)):
+        words = self.draw.shuffled(room_words(target.use, self.uses))
+        said = self._room_words.get(target.space)
+        if said is not None:
+            words = [said]  # the word this instruction already uses for that room
+        for word in words:
             named = uses_named(word)
             same = [r for r in reachable if r.use in named and r.name != came_from
                     and r.space != leg.room.space]
             if len(same) == 1 and same[0].name == target.name:
+                self._room_words[target.space] = word
                 return word
         return None
 
