@@ -254,7 +254,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     out = args.out or REPO / "runs" / f"generalization-{args.split}"
     folder = out / "scenarios"
     print(f"split {args.split} (seed {split.seed}, {split.purpose}): {n} scenarios x "
-          f"{args.seeds} seeds, agents {', '.join(args.agents)}", file=sys.stderr)
+          f"{args.seeds} seed{'s' if args.seeds > 1 else ''}, agents {', '.join(args.agents)}",
+          file=sys.stderr)
     t0 = time.perf_counter()
     info = generate(args.split, n, folder, args.reuse)
     rows_by_agent: dict[str, list[dict[str, Any]]] = {}
