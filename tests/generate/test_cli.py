@@ -19,7 +19,7 @@ from testbench.generate import SPLITS
         (["--rooms", "1-4"], "--rooms '1-4': MIN-MAX with 2 <= MIN <= MAX <= 8"),
         (["--rooms", "5-3"], "--rooms '5-3'"),
         (["--rooms", "two"], "expected MIN-MAX"),
-        (["--detector-preset", "typical"], "--detector-preset"),
+        (["--detector-preset", "perfect"], "--detector-preset 'perfect': not a detector preset"),
     ],
 )
 def test_bad_options_are_exit_2_with_a_reason(
@@ -58,3 +58,11 @@ def test_a_split_is_its_seed_and_a_smaller_n_is_its_first_scenarios(
     assert main(["generate", str(tmp_path / "seed"), "--seed", "1", "--n", "2"]) == 0
     for name in ("gen_s1_0000.yaml", "gen_s1_0001.yaml"):
         assert (tmp_path / "dev" / name).read_bytes() == (tmp_path / "seed" / name).read_bytes()
+
+
+def test_a_detector_preset_is_written_into_every_file(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    argv = ["generate", str(out), "--n", "2", "--seed", "3", "--detector-preset", "typical"]
+    assert main(argv) == 0
+    for path in sorted(out.glob("*.yaml")):
+        assert "sensors:\n  detector: {preset: typical}\n" in path.read_text()

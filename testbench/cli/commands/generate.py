@@ -88,4 +88,13 @@ def _check_detector_preset(name: str) -> None:
             "--detector-preset: this testbench's scenario format has no sensors.detector "
             "yet; generate without it"
         )
-    del name  # the written files are validated, which checks the preset's name
+    from pydantic import ValidationError
+
+    from testbench.scenario.models import DetectorSettings
+
+    try:
+        DetectorSettings.model_validate({"preset": name})
+    except ValidationError:
+        known = DetectorSettings.model_json_schema()["properties"]["preset"].get("enum")
+        hint = f"; one of {', '.join(known)}" if known else ""
+        raise GenerateError(f"--detector-preset {name!r}: not a detector preset{hint}") from None
