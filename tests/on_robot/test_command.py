@@ -20,10 +20,11 @@ import pytest
 from gcvln.config import AgentConfig
 from gcvln.types import Twist
 from testbench.chassis.faults import ChassisFaults
+from testbench.cli.on_robot import run_on_robot
 from testbench.errors import BadInputError
 from testbench.hal.constants import MODE_STANDBY
 from testbench.robot_model import find_robot
-from testbench.runner.on_robot import build_on_robot_agent, run_on_robot
+from testbench.runner.on_robot import build_on_robot_agent
 from testbench.scenario import parse_scenario
 from tests.conftest import REPO_ROOT
 from tests.on_robot.harness import EmulatedRobot, emulated_robot

@@ -21,6 +21,7 @@ import pytest
 from gcvln.agent import LandmarkAgent
 from gcvln.config import AgentConfig
 from gcvln.types import Twist
+from testbench.cli.on_robot import run_on_robot
 from testbench.errors import BadInputError, DriverError, MissingDependencyError
 from testbench.robot_model import find_robot
 from testbench.runner.hardware_config import load_hardware_config, parse_hardware_config
@@ -30,7 +31,6 @@ from testbench.runner.on_robot import (
     describe_plan,
     open_detector,
     probe_frame,
-    run_on_robot,
 )
 from testbench.scenario import parse_scenario
 from tests.conftest import REPO_ROOT

@@ -68,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
     if args.hardware and args.live:
         raise BadInputError("--live serves simulated runs; it does not run on the robot yet")
     if args.hardware:
-        from testbench.runner.on_robot import run_on_robot
+        from testbench.cli.on_robot import run_on_robot
 
         return run_on_robot(args)
     from testbench.scenario import load_scenario

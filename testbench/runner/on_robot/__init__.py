@@ -27,7 +27,9 @@ signal while stopping raises SignalStop, a KeyboardInterrupt (the devices are st
 Modules: signals (stop requests), pacing (wall-clock waiting), adapters (pose mount, camera
 reader), devices (opening, readiness), detector (the configured detector and its check), task
 (the start frame), camera_mount, agent_setup, loop (`drive`), results (result.json, exit
-codes), command (`run_on_robot`).
+codes), session (`prepare_on_robot`: an OnRobotConfig to a PreparedRun, whose `drive()` runs
+it). The command itself (the plan printed, the confirmation, the progress line) is
+testbench.cli.on_robot.
 """
 
 from testbench.runner.on_robot.adapters import LatestFrameReader, MountedPoseSource
@@ -38,7 +40,6 @@ from testbench.runner.on_robot.agent_setup import (
     needs_detector,
 )
 from testbench.runner.on_robot.camera_mount import camera_mount_matrix, camera_pose
-from testbench.runner.on_robot.command import DeviceOpener, confirm, describe_plan, run_on_robot
 from testbench.runner.on_robot.detector import ServicedDetector, open_detector, probe_frame
 from testbench.runner.on_robot.devices import (
     Devices,
@@ -66,6 +67,14 @@ from testbench.runner.on_robot.results import (
     result_json,
     write_outputs,
 )
+from testbench.runner.on_robot.session import (
+    DeviceOpener,
+    OnRobotConfig,
+    OnRobotOutcome,
+    PreparedRun,
+    describe_plan,
+    prepare_on_robot,
+)
 from testbench.runner.on_robot.signals import Interrupted, StopRequest, stop_on_signals
 from testbench.runner.on_robot.task import OdomContext, Task, reference_path_odom
 
@@ -88,6 +97,9 @@ __all__ = [
     "LoopSettings",
     "MountedPoseSource",
     "OdomContext",
+    "OnRobotConfig",
+    "OnRobotOutcome",
+    "PreparedRun",
     "ServicedDetector",
     "StopRequest",
     "Task",
@@ -97,7 +109,6 @@ __all__ = [
     "camera_mount_matrix",
     "camera_pose",
     "check_backends",
-    "confirm",
     "describe_plan",
     "drive",
     "exit_code",
@@ -106,10 +117,10 @@ __all__ = [
     "on_robot_result",
     "open_detector",
     "open_devices",
+    "prepare_on_robot",
     "probe_frame",
     "reference_path_odom",
     "result_json",
-    "run_on_robot",
     "stop_on_signals",
     "wait_until_ready",
     "write_outputs",
