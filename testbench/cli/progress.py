@@ -7,7 +7,7 @@ import time
 from pathlib import Path
 from typing import Any, TextIO
 
-from testbench.runner.episode import Progress
+from testbench.runner.control_loop import Progress
 from testbench.runner.result import Result
 
 _IMPORTED_AT = time.perf_counter()

@@ -18,18 +18,16 @@ from typing import Any
 import numpy as np
 
 from gcvln.config import AgentConfig
-from gcvln.errors import PerceptionError
 from gcvln.ports import Agent
-from gcvln.types import Observation, PoseStamped, RgbdFrame, Stop, Twist
-from testbench.errors import RuntimeFault
 from testbench.robot_model import RobotModel, find_robot
 from testbench.runner.context import EpisodeContext, build_context
+from testbench.runner.control_loop import LoopLimits, LoopTrace, Progress, run_control_loop
 from testbench.runner.expectations import unmet_expectations
 from testbench.runner.failure import classify_failure
 from testbench.runner.failure_inputs import agent_events, agent_state, failure_facts
 from testbench.runner.metrics import episode_metrics
 from testbench.runner.result import Result
-from testbench.runner.sensor_silence import silent_sensor
+from testbench.runner.simulated_steps import SimulatedSteps
 from testbench.scenario import Scenario
 from testbench.sim.simulation import SensorSettings, Simulation
 
@@ -53,31 +51,20 @@ class RunOptions:
     full_render: bool = False
 
 
-@dataclass(frozen=True)
-class Progress:
-    """A snapshot for the live progress line."""
-
-    sim_time_s: float
-    driven_m: float
-    goal_distance_m: float
-    status: str
-
-
 @dataclass
-class EpisodeTrace:
+class EpisodeTrace(LoopTrace):
     """What happened, in the world frame: for metrics, pictures and recordings."""
 
     path_xy: list[tuple[float, float]] = field(default_factory=list)
-    stamps_s: list[float] = field(default_factory=list)
-    planning_ms: list[float] = field(default_factory=list)
-    stop_reason: str = "stopped"
-    fault: str | None = None
-    agent_stopped: bool = False
     # one (world x, y, what was hit) per counted collision, where the contact began
     collisions: list[tuple[float, float, str]] = field(default_factory=list)
-    # the agent's events and its search state at the end (testbench.runner.failure_inputs)
-    events: list[dict[str, Any]] = field(default_factory=list)
-    agent_state: dict[str, Any] | None = None
+
+    def record(self, t_s: float, place: Any) -> None:
+        self.path_xy.append(place)
+        self.stamps_s.append(t_s)
+
+    def last_xy(self) -> tuple[float, float]:
+        return self.path_xy[-1]
 
 
 def run_episode(
@@ -153,86 +140,20 @@ def _loop(
     progress: Callable[[Progress], None] | None,
     recorder: Any,
 ) -> None:
-    limits = scenario.limits
-    pending: RgbdFrame | None = None
-    last_pose_s = last_frame_s = 0.0  # simulated time each sensor last delivered
-    driven_m = 0.0
-    last_xy = ctx.start.xy
-    trace.path_xy.append((float(last_xy[0]), float(last_xy[1])))
-    trace.stamps_s.append(0.0)
+    trace.record(0.0, (float(ctx.start.xy[0]), float(ctx.start.xy[1])))
     needs_camera = bool(getattr(agent, "needs_camera", True)) or recorder is not None
     if not options.full_render:
         _render_only_what_is_read(sim, agent, recorder, needs_camera)
-    wall_t0 = time.perf_counter()
-    next_progress_s = 0.0
-    while True:
-        try:
-            sim.step()
-            base.tick()
-        except RuntimeFault as exc:
-            trace.stop_reason, trace.fault = "fault", str(exc)
-            log.error("runtime fault: %s", exc)
-            return
-        now = sim.now_s()
-        frame = sim.read_camera() if needs_camera else None
-        if frame is not None:
-            pending = frame
-            last_frame_s = now
-            if recorder is not None:
-                recorder.camera(now, frame)
-        if not sim.is_control_step():
-            continue
-        true_pose = sim.true_pose()
-        xy = true_pose.xy
-        driven_m += float(np.linalg.norm(xy - last_xy))
-        last_xy = xy
-        trace.path_xy.append((float(xy[0]), float(xy[1])))
-        trace.stamps_s.append(now)
-        pose: PoseStamped | None = sim.read_pose()
-        if pose is not None:
-            last_pose_s = now
-        silent = silent_sensor(
-            now, last_pose_s, last_frame_s, needs_camera, config.sensor_timeout_s
-        )
-        if silent:
-            trace.stop_reason, trace.fault = "fault", silent
-            log.error("%s", silent)
-            return
-        state = base.state()
-        observation = Observation(now, pose, pending, state)
-        pending = None
-        tic = time.perf_counter()
-        try:
-            action = agent.step(observation)
-        except PerceptionError as exc:  # a detector that stopped answering: a safe stop
-            trace.stop_reason, trace.fault = "fault", f"PerceptionError: {exc}"
-            log.error("perception fault: %s", exc)
-            return
-        trace.planning_ms.append((time.perf_counter() - tic) * 1000.0)
-        if recorder is not None:
-            recorder.control(now, sim, pose, action, agent)
-        if isinstance(action, Stop):
-            trace.stop_reason, trace.agent_stopped = action.reason, True
-            return
-        try:
-            base.send(action if isinstance(action, Twist) else Twist())
-        except RuntimeFault as exc:
-            trace.stop_reason, trace.fault = "fault", str(exc)
-            return
-        if now >= limits.time_s:
-            trace.stop_reason = "time_limit"
-            return
-        if driven_m >= limits.distance_m:
-            trace.stop_reason = "distance_limit"
-            return
-        if progress is not None and now >= next_progress_s:
-            next_progress_s = now + 0.5
-            status = str(getattr(agent, "status", lambda: "")() or "")
-            progress(Progress(now, driven_m, float(ctx.goal_distance(xy[None, :])[0]), status))
-        if options.realtime:
-            ahead_s = now - (time.perf_counter() - wall_t0)
-            if ahead_s > 0:
-                time.sleep(ahead_s)
+    steps = SimulatedSteps(sim, base, agent, needs_camera, recorder, options.realtime)
+    limits = LoopLimits(scenario.limits.time_s, scenario.limits.distance_m, config.sensor_timeout_s)
+    run_control_loop(
+        steps,
+        agent,
+        trace,
+        limits,
+        lambda xy: float(ctx.goal_distance(np.asarray(xy, dtype=float)[None, :])[0]),
+        progress,
+    )
 
 
 def _render_only_what_is_read(sim: Simulation, agent: Agent, recorder: Any, needs: bool) -> None:

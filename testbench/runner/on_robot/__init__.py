@@ -26,7 +26,8 @@ signal while stopping raises SignalStop, a KeyboardInterrupt (the devices are st
 
 Modules: signals (stop requests), pacing (wall-clock waiting), adapters (pose mount, camera
 reader), devices (opening, readiness), detector (the configured detector and its check), task
-(the start frame), camera_mount, agent_setup, loop (`drive`), results (result.json, exit
+(the start frame), camera_mount, agent_setup, trace (the loop's settings and trace), steps
+(the devices as the shared control loop's steps), loop (`drive`), results (result.json, exit
 codes), session (`prepare_on_robot`: an OnRobotConfig to a PreparedRun, whose `drive()` runs
 it). The command itself (the plan printed, the confirmation, the progress line) is
 testbench.cli.on_robot.
@@ -47,13 +48,7 @@ from testbench.runner.on_robot.devices import (
     open_devices,
     wait_until_ready,
 )
-from testbench.runner.on_robot.loop import (
-    POSE_HOLD_S,
-    DriveTrace,
-    LoopProgress,
-    LoopSettings,
-    drive,
-)
+from testbench.runner.on_robot.loop import drive
 from testbench.runner.on_robot.pacing import SERVICE_PERIOD_S, Waiter, WallClockWaiter
 from testbench.runner.on_robot.results import (
     EXIT_BAD_INPUT,
@@ -76,7 +71,9 @@ from testbench.runner.on_robot.session import (
     prepare_on_robot,
 )
 from testbench.runner.on_robot.signals import Interrupted, StopRequest, stop_on_signals
+from testbench.runner.on_robot.steps import RobotSteps
 from testbench.runner.on_robot.task import OdomContext, Task, reference_path_odom
+from testbench.runner.on_robot.trace import POSE_HOLD_S, DriveTrace, LoopProgress, LoopSettings
 
 __all__ = [
     "EXIT_BAD_INPUT",
@@ -100,6 +97,7 @@ __all__ = [
     "OnRobotConfig",
     "OnRobotOutcome",
     "PreparedRun",
+    "RobotSteps",
     "ServicedDetector",
     "StopRequest",
     "Task",

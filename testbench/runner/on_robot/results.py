@@ -9,8 +9,8 @@ from typing import Any
 from testbench.hal.stop_path import STOP_SIGNALS, signal_exit_status
 from testbench.runner.episode import EpisodeTrace, RunOptions, episode_result
 from testbench.runner.expectations import EXIT_FAULT, exit_status
-from testbench.runner.on_robot.loop import DriveTrace
 from testbench.runner.on_robot.task import OdomContext, Task
+from testbench.runner.on_robot.trace import DriveTrace
 from testbench.runner.result import Result
 from testbench.scenario import Scenario
 

@@ -11,7 +11,7 @@ from pathlib import Path
 from gcvln.ports import Agent, Clock
 from testbench.errors import BadInputError
 from testbench.robot_model import RobotModel
-from testbench.runner.episode import Progress
+from testbench.runner.control_loop import Progress
 from testbench.runner.hardware_config import HardwareConfig
 from testbench.runner.on_robot.agent_setup import (
     build_on_robot_agent,
@@ -21,11 +21,12 @@ from testbench.runner.on_robot.agent_setup import (
 from testbench.runner.on_robot.camera_mount import camera_mount_matrix
 from testbench.runner.on_robot.detector import ServicedDetector, open_detector
 from testbench.runner.on_robot.devices import Devices, check_backends, open_devices
-from testbench.runner.on_robot.loop import DriveTrace, LoopSettings, drive
+from testbench.runner.on_robot.loop import drive
 from testbench.runner.on_robot.pacing import Waiter
 from testbench.runner.on_robot.results import exit_code, on_robot_result, write_outputs
 from testbench.runner.on_robot.signals import StopRequest, stop_on_signals
 from testbench.runner.on_robot.task import Task
+from testbench.runner.on_robot.trace import DriveTrace, LoopSettings
 from testbench.runner.result import Result
 from testbench.scenario import Scenario
 

@@ -24,7 +24,8 @@ class StopRequest:
 
 
 class Interrupted(Exception):
-    """A stop was requested before the loop started (while the devices came up)."""
+    """A stop was requested: while the devices came up (nothing was driven), or between two
+    control steps (the loop ends; `drive` turns it into stop_reason "interrupted")."""
 
     def __init__(self, signal_name: str) -> None:
         super().__init__(signal_name)
