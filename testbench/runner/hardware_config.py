@@ -17,19 +17,18 @@ from pydantic_core import PydanticCustomError
 
 from testbench.errors import BadInputError
 from testbench.scenario.issues import (
-    dedupe,
-    document_path,
+    ValidationFailure,
+    did_you_mean,
     dotted,
     format_issue,
     in_line_order,
-    key_issue,
     literal_options,
     read_reason,
-    value_issue,
+    validation_issues,
 )
 
 # The scenario format's strict base: frozen, unknown keys reported with a did-you-mean.
-from testbench.scenario.models import StrictModel, did_you_mean
+from testbench.scenario.models import StrictModel
 from testbench.scenario.source import Issue, Source, YamlSyntaxError, parse_yaml
 
 HARDWARE_FORMAT = "testbench-hardware/v1"
@@ -218,7 +217,7 @@ def parse_hardware_config(text: str, source_name: str = "<string>") -> HardwareC
     try:
         config = HardwareConfig.model_validate(source.data)
     except ValidationError as exc:
-        issues = dedupe(_issue(err, source) for err in exc.errors())
+        issues = validation_issues(exc, source, source.data, "backend", _hardware_cases)
         raise _error(source_name, issues) from None
     object.__setattr__(config, "_source_name", source_name)
     return config
@@ -228,38 +227,32 @@ def _error(source_name: str, issues: Sequence[Issue]) -> BadInputError:
     return BadInputError("\n".join(format_issue(source_name, i) for i in in_line_order(issues)))
 
 
-def _issue(err: Any, source: Source) -> Issue:
-    loc = document_path(tuple(err["loc"]), source.data, tag_key="backend")
-    kind = err["type"]
-    ctx = err.get("ctx") or {}
-    where = dotted(loc)
-    value = err.get("input")
-    issue = key_issue(kind, loc, ctx, source)
-    if issue is not None:
-        return issue
+def _hardware_cases(failure: ValidationFailure, source: Source) -> Issue | None:
+    """The hardware format's own errors: a role's backend missing, unknown or misspelt."""
+    loc, kind = failure.loc, failure.kind
     if kind in ("union_tag_invalid", "union_tag_not_found"):
         role = str(loc[-1]) if loc else ""
         known = BACKEND_KINDS.get(role, ())
         path = (*loc, "backend")
         if kind == "union_tag_not_found":
-            msg = f"missing key 'backend' in {where} (one of {', '.join(known)})"
+            msg = f"missing key 'backend' in {failure.where} (one of {', '.join(known)})"
             return Issue(loc, source.line_of(loc), msg)
-        tag = str(ctx.get("tag"))
+        tag = str(failure.ctx.get("tag"))
         msg = (
             f"{dotted(path)}: unknown {role} backend '{tag}'{did_you_mean(tag, known)};"
             f" known: {', '.join(known)}"
         )
         return Issue(path, source.line_of(path), msg)
-    if kind == "literal_error":
-        options = literal_options(ctx)
+    if kind == "literal_error" and len(loc) >= 2 and loc[-1] == "backend":
+        options = literal_options(failure.ctx)
+        value = failure.value
         hint = did_you_mean(str(value), options) if isinstance(value, str) else ""
-        if loc and loc[-1] == "backend" and len(loc) >= 2:
-            role = str(loc[-2])
-            msg = f"{where}: unknown {role} backend {value!r}{hint}; known: {', '.join(options)}"
-        else:
-            msg = f"{where}: {value!r} is not one of {', '.join(options)}{hint}"
+        msg = (
+            f"{failure.where}: unknown {loc[-2]} backend {value!r}{hint};"
+            f" known: {', '.join(options)}"
+        )
         return Issue(loc, source.line_of(loc), msg)
-    return value_issue(err, loc, source)
+    return None
 
 
 __all__ = [

@@ -6,8 +6,12 @@ cases that only its format has (fault types, backends, --set overrides).
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+import difflib
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass
 from typing import Any
+
+from pydantic import ValidationError
 
 from testbench.scenario.source import Issue, Path_, Source
 
@@ -28,6 +32,64 @@ EXPECTED: Mapping[str, str] = {
     "model_attributes_type": "a mapping of keys",
     "finite_number": "a finite number",
 }
+
+
+@dataclass(frozen=True)
+class ValidationFailure:
+    """One pydantic error as a loader reads it: its type, its key path in the document (union
+    tags dropped), pydantic's context, the value that failed and pydantic's message."""
+
+    kind: str
+    loc: Path_
+    ctx: Mapping[str, Any]
+    value: Any
+    message: str
+
+    @property
+    def where(self) -> str:
+        return dotted(self.loc)
+
+
+OwnCases = Callable[[ValidationFailure, Source], Issue | None]
+
+
+def validation_issues(
+    exc: ValidationError, source: Source, data: Any, tag_key: str, own_cases: OwnCases
+) -> list[Issue]:
+    """The Issues of a model's validation of `data` (parsed from `source`), each once."""
+    return dedupe(error_issue(err, source, data, tag_key, own_cases) for err in exc.errors())
+
+
+def error_issue(
+    err: Mapping[str, Any], source: Source, data: Any, tag_key: str, own_cases: OwnCases
+) -> Issue:
+    """The Issue for one pydantic error: an unknown or missing key, else the format's own cases
+    (`own_cases`: its union tags, its validators' messages; None for the rest), else a value
+    not among a literal's or enum's options (with a did-you-mean), else the value's type or
+    bounds. `tag_key` names the key whose value selects a union member (dropped from paths)."""
+    failure = ValidationFailure(
+        err["type"],
+        document_path(tuple(err["loc"]), data, tag_key),
+        err.get("ctx") or {},
+        err.get("input"),
+        str(err.get("msg", "")),
+    )
+    issue = key_issue(failure.kind, failure.loc, failure.ctx, source) or own_cases(failure, source)
+    if issue is not None:
+        return issue
+    if failure.kind in ("literal_error", "enum"):
+        options = literal_options(failure.ctx)
+        value = failure.value
+        hint = did_you_mean(str(value), options) if isinstance(value, str) else ""
+        msg = f"{failure.where}: {value!r} is not one of {', '.join(options)}{hint}"
+        return Issue(failure.loc, source.line_of(failure.loc), msg)
+    return value_issue(err, failure.loc, source)
+
+
+def did_you_mean(name: str, options: list[str] | tuple[str, ...]) -> str:
+    """' (did you mean 'X'?)' for the option closest to `name`, or ''."""
+    hint = difflib.get_close_matches(name, list(options), n=1)
+    return f" (did you mean '{hint[0]}'?)" if hint else ""
 
 
 def read_reason(exc: OSError | UnicodeDecodeError) -> str:

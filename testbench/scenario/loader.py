@@ -24,16 +24,14 @@ from testbench.scenario.bounds import (
     check_world_size,
 )
 from testbench.scenario.issues import (
-    dedupe,
-    document_path,
+    ValidationFailure,
+    did_you_mean,
     dotted,
     format_issue,
     in_line_order,
-    key_issue,
-    literal_options,
-    value_issue,
+    validation_issues,
 )
-from testbench.scenario.models import FAULT_TYPES, FORMAT, Scenario, did_you_mean
+from testbench.scenario.models import FAULT_TYPES, FORMAT, Scenario
 from testbench.scenario.overrides import Override, OverrideError, apply_overrides, parse_override
 from testbench.scenario.placement import check_placements, front_warnings
 from testbench.scenario.source import (
@@ -112,8 +110,8 @@ def parse_scenario(
     try:
         scenario = Scenario.model_validate(data)
     except ValidationError as exc:
-        issues = [_issue(err, source, data) for err in exc.errors()]
-        raise ScenarioLoadError(source_name, dedupe(issues), parsed) from None
+        issues = validation_issues(exc, source, data, "type", _scenario_cases)
+        raise ScenarioLoadError(source_name, issues, parsed) from None
     if scenario.world is not None and base_dir is not None:
         scenario.world._base_dir = Path(base_dir)
     issues = check_scenario(scenario, source)
@@ -254,30 +252,23 @@ _OWN_MESSAGES = (
 )
 
 
-def _issue(err: Any, source: Source, data: Any) -> Issue:
-    loc = document_path(tuple(err["loc"]), data, tag_key="type")
-    kind = err["type"]
-    ctx = err.get("ctx") or {}
-    where = dotted(loc)
-    value = err.get("input")
-    issue = key_issue(kind, loc, ctx, source)
-    if issue is not None:
-        return issue
-    if kind == "union_tag_invalid":
-        tag = str(ctx.get("tag"))
+def _scenario_cases(failure: ValidationFailure, source: Source) -> Issue | None:
+    """The scenario format's own errors: fault types (the union tag), its validators' messages."""
+    loc = failure.loc
+    if failure.kind == "union_tag_invalid":
+        tag = str(failure.ctx.get("tag"))
         path = (*loc, "type")
         msg = f"{dotted(path)}: unknown fault type '{tag}'{did_you_mean(tag, FAULT_TYPES)}"
         return Issue(path, source.line_of(path), msg + "; known: " + ", ".join(FAULT_TYPES))
-    if kind == "union_tag_not_found":
-        return Issue(loc, source.line_of(loc), f"{where}: missing key 'type' (the fault's type)")
-    if kind in ("literal_error", "enum"):
-        options = literal_options(ctx)
-        hint = did_you_mean(str(value), options) if isinstance(value, str) else ""
-        msg = f"{where}: {value!r} is not one of {', '.join(options)}{hint}"
+    if failure.kind == "union_tag_not_found":
+        msg = f"{failure.where}: missing key 'type' (the fault's type)"
         return Issue(loc, source.line_of(loc), msg)
-    if kind in _OWN_MESSAGES:
-        return Issue(loc, source.line_of(loc), f"{where}: {err['msg']}" if where else err["msg"])
-    return value_issue(err, loc, source)
+    if failure.kind in _OWN_MESSAGES:
+        where = failure.where
+        return Issue(
+            loc, source.line_of(loc), f"{where}: {failure.message}" if where else failure.message
+        )
+    return None
 
 
 def _format(source_name: str, issue: Issue, overrides: Sequence[Override]) -> str:

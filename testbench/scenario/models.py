@@ -6,7 +6,6 @@ world frame is x east, y north, z up, yaw counter-clockwise from +x (REP-103).
 
 from __future__ import annotations
 
-import difflib
 import zlib
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, Literal
@@ -25,7 +24,7 @@ from pydantic_core import PydanticCustomError
 
 from gcvln.config import Ablation, AgentConfig
 from gcvln.instruction.base import MAX_INSTRUCTION_CHARS
-from testbench.scenario.issues import show
+from testbench.scenario.issues import did_you_mean, show
 from testbench.world.assets import default_catalogue
 
 if TYPE_CHECKING:
@@ -96,12 +95,6 @@ Force3 = Annotated[tuple[Force, Force, Force], _numbers("x", "y", "z")]
 DepthSigma = Annotated[float, Strict(), Field(ge=0.0, le=MAX_DEPTH_SIGMA_M)]
 FalsePositiveRate = Annotated[float, Strict(), Field(ge=0.0, le=MAX_FALSE_POSITIVES_PER_FRAME)]
 Latency = Annotated[float, Strict(), Field(ge=0.0, le=MAX_LATENCY_S)]
-
-
-def did_you_mean(name: str, options: list[str] | tuple[str, ...]) -> str:
-    """' (did you mean 'X'?)' for the option closest to `name`, or ''."""
-    hint = difflib.get_close_matches(name, list(options), n=1)
-    return f" (did you mean '{hint[0]}'?)" if hint else ""
 
 
 class StrictModel(BaseModel):
