@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
@@ -20,9 +20,10 @@ GoalDistance = Callable[[FloatArray], FloatArray]
 NDTW_RESAMPLE_M = 0.25
 
 
-@dataclass(frozen=True)
+@dataclass
 class EpisodeMetrics:
-    """The metrics of one episode; rates are 0/1 for one episode, fractions over a suite."""
+    """The metrics of one episode; rates are 0/1 for one episode, fractions over a suite.
+    Their names are result.json's keys: Result extends this class."""
 
     success: bool
     ne: float
@@ -35,7 +36,10 @@ class EpisodeMetrics:
 
     def as_dict(self) -> dict[str, Any]:
         """The metrics by their result.json keys (ne may be inf: unreachable)."""
-        return asdict(self)
+        return {f.name: getattr(self, f.name) for f in fields(EpisodeMetrics)}
+
+
+METRIC_KEYS = tuple(f.name for f in fields(EpisodeMetrics))
 
 
 def path_length(path_xy: npt.ArrayLike) -> float:

@@ -22,7 +22,7 @@ from gcvln.types import FloatArray, Pose2D
 from testbench.errors import BadInputError
 from testbench.recording import check_mcap_file, read_messages
 from testbench.runner.foxglove_geometry import pose2d_matrix
-from testbench.runner.metrics import EpisodeMetrics, GoalDistance, episode_metrics
+from testbench.runner.metrics import METRIC_KEYS, EpisodeMetrics, GoalDistance, episode_metrics
 from testbench.runner.recording_messages import PlanSnapshot
 from testbench.runner.recording_topics import (
     EPISODE_METADATA,
@@ -360,9 +360,8 @@ def replay_result(
 
 def metrics_differences(recorded: Mapping[str, Any], replayed: Mapping[str, Any]) -> list[str]:
     """The metric keys whose recorded and replayed values differ (floats to 1e-9)."""
-    keys = ("success", "ne", "osr", "spl", "ndtw", "sdtw", "path_length", "collisions")
     out = []
-    for key in keys:
+    for key in METRIC_KEYS:
         if key not in recorded:
             continue
         a, b = recorded[key], replayed.get(key)

@@ -14,24 +14,19 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
+from testbench.runner.metrics import EpisodeMetrics
+
 TIMING_FIELDS = ("wall_time_s", "planning_ms_median", "planning_ms_p95", "sim_rtf")
 STOP_REASONS = ("stopped", "search_bound", "time_limit", "distance_limit", "fault")
 
 
 @dataclass
-class Result:
-    """One episode's outcome; `expect_failures` lists the scenario expectations that failed."""
+class Result(EpisodeMetrics):
+    """One episode's outcome: its metrics (EpisodeMetrics' fields) and how it came about;
+    `expect_failures` lists the scenario expectations that failed."""
 
     scenario: str
     seed: int
-    success: bool
-    ne: float
-    osr: bool
-    spl: float
-    ndtw: float
-    sdtw: float
-    path_length: float
-    collisions: int
     stop_reason: str
     sim_time_s: float
     wall_time_s: float
