@@ -105,7 +105,7 @@ class Sensors(_Strict):
     pose: PoseSensorModel
 
 
-class CanSettings(_Strict):
+class CanConfig(_Strict):
     bitrate: int = Field(gt=0)
     device_class: int = Field(ge=0, le=255)
     device_type: int = Field(ge=0, le=255)
@@ -116,7 +116,7 @@ class CanSettings(_Strict):
     heartbeat_timeout_s: float = Field(gt=0)
 
 
-class SerialSettings(_Strict):
+class SerialConfig(_Strict):
     baud: int = Field(gt=0)
 
 
@@ -132,8 +132,8 @@ class RobotModel(_Strict):
     mass: Mass
     limits: Limits
     sensors: Sensors
-    can: CanSettings
-    serial: SerialSettings
+    can: CanConfig
+    serial: SerialConfig
     assumptions: tuple[str, ...] = ()
     directory: Path = Path(".")
 

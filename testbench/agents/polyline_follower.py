@@ -12,7 +12,7 @@ from gcvln.types import FloatArray, Pose2D, RobotSpec, Twist, wrap_angle
 
 
 @dataclass(frozen=True)
-class FollowerSettings:
+class PolylineFollowerConfig:
     """Lookahead along the path (m), arrival tolerance (m), heading gain (1/s)."""
 
     lookahead_m: float = 0.3
@@ -29,13 +29,13 @@ class PolylineFollower:
     """
 
     def __init__(
-        self, path_xy: npt.ArrayLike, robot: RobotSpec, settings: FollowerSettings
+        self, path_xy: npt.ArrayLike, robot: RobotSpec, config: PolylineFollowerConfig
     ) -> None:
         self.path = np.asarray(path_xy, dtype=float).reshape(-1, 2)
         if len(self.path) == 0:
             raise ValueError("the path to follow is empty")
         self.robot = robot
-        self.settings = settings
+        self.config = config
         self._progress_m = 0.0
         seg = np.linalg.norm(np.diff(self.path, axis=0), axis=1)
         self._stations = np.concatenate([[0.0], np.cumsum(seg)])
@@ -72,8 +72,8 @@ class PolylineFollower:
     def arrived(self, pose: Pose2D) -> bool:
         end = self.path[-1]
         return (
-            self._progress_m >= self.length_m - self.settings.lookahead_m
-            and math.hypot(end[0] - pose.x, end[1] - pose.y) <= self.settings.arrive_tolerance_m
+            self._progress_m >= self.length_m - self.config.lookahead_m
+            and math.hypot(end[0] - pose.x, end[1] - pose.y) <= self.config.arrive_tolerance_m
         )
 
     def command(self, pose: Pose2D) -> Twist:
@@ -82,13 +82,13 @@ class PolylineFollower:
             return Twist()
         xy = pose.xy
         self._progress_m = max(self._progress_m, self._project(xy))
-        target = self._point_at(self._progress_m + self.settings.lookahead_m)
+        target = self._point_at(self._progress_m + self.config.lookahead_m)
         delta = target - xy
         distance = float(np.linalg.norm(delta))
         remaining = (self.length_m - self._progress_m) + float(
             np.linalg.norm(self._point_at(self._progress_m) - xy)
         )
-        v_max = self.robot.max_linear_speed_m_s * self.settings.speed_fraction
+        v_max = self.robot.max_linear_speed_m_s * self.config.speed_fraction
         v_brake = math.sqrt(2.0 * self.robot.max_linear_accel_m_s2 * 0.8 * max(remaining, 0.0))
         speed = min(v_max, v_brake, 0.3 + 2.0 * remaining)
         if distance < 1e-6:
@@ -101,5 +101,5 @@ class PolylineFollower:
         if distance < 0.3:
             heading_error = 0.0
         w_max = self.robot.max_angular_speed_rad_s
-        wz = max(-w_max, min(w_max, self.settings.heading_gain_per_s * heading_error))
+        wz = max(-w_max, min(w_max, self.config.heading_gain_per_s * heading_error))
         return Twist(vx, vy, wz)

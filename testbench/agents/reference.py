@@ -8,7 +8,7 @@ import numpy.typing as npt
 
 from gcvln.agent.events import EventLog
 from gcvln.types import Observation, RobotSpec, Stop, Twist
-from testbench.agents.polyline_follower import FollowerSettings, PolylineFollower
+from testbench.agents.polyline_follower import PolylineFollower, PolylineFollowerConfig
 
 
 class ReferenceAgent:
@@ -18,7 +18,7 @@ class ReferenceAgent:
     needs_camera = False
 
     def __init__(self, path_odom_xy: npt.ArrayLike, robot: RobotSpec) -> None:
-        self.follower = PolylineFollower(path_odom_xy, robot, FollowerSettings())
+        self.follower = PolylineFollower(path_odom_xy, robot, PolylineFollowerConfig())
         self.events = EventLog()
         self._stopped = False
 

@@ -27,9 +27,8 @@ from typing import Any
 from gcvln.types import Pose2D, Twist
 from testbench.robot_model import find_robot
 from testbench.scenario.loader import load_scenario
-from testbench.sim.camera import CameraSettings
-from testbench.sim.pose_sensor import PoseSettings
-from testbench.sim.simulation import SensorSettings, Simulation
+from testbench.scenario.models import CameraConfig, PoseConfig
+from testbench.sim.simulation import SensorConfig, Simulation
 from testbench.world.layout import build_layout
 
 HALL = Path(__file__).resolve().parents[2] / "scenarios" / "hall.yaml"
@@ -47,9 +46,11 @@ def _hall_simulation(
     layout = build_layout(scenario.world)
     start = scenario.robot.start
     pose = Pose2D(float(start.at[0]), float(start.at[1]), math.radians(float(start.yaw)))
-    sensors = SensorSettings(
-        CameraSettings(width, height, rate_hz, True),
-        PoseSettings(scenario.sensors.pose.drift_per_m),
+    sensors = SensorConfig(
+        CameraConfig.model_validate(
+            {"width": width, "height": height, "rate_hz": rate_hz, "depth_noise": True}
+        ),
+        PoseConfig(drift_per_m=scenario.sensors.pose.drift_per_m),
     )
     sim = Simulation(
         layout,

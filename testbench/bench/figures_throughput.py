@@ -4,7 +4,7 @@ episodes_per_core_hour: the library's first N scenarios (by file name; N=3 with 
 6) run one after another in this process as `testbench run --no-record` runs them (their own
 agent, GC-VLN in the library), CPU seconds of this process turned into episodes per core-hour.
 episodes_per_core_hour_full_render: the same episodes rendering every camera frame in colour
-whether read or not (RunOptions.full_render, how the camera worked before), alternated with
+whether read or not (RunConfig.full_render, how the camera worked before), alternated with
 the first run by run so both see the same machine. The `_reference` pair is the same with
 the reference agent (it reads no camera frames). throughput_results_equal: every run gave the
 same result.json both ways, timing fields aside.
@@ -40,12 +40,12 @@ def run_once(
 ) -> tuple[Any, float]:
     """One unrecorded episode in this process: its result.json dict and the CPU seconds."""
     from testbench.runner.api import run_scenario
-    from testbench.runner.episode import RunOptions
+    from testbench.runner.episode import RunConfig
     from testbench.scenario import load_scenario
 
     scenario = load_scenario(path, overrides)
     cpu0 = time.process_time()
-    result = run_scenario(scenario, RunOptions(full_render=full_render), out, record=False)
+    result = run_scenario(scenario, RunConfig(full_render=full_render), out, record=False)
     return result.to_json_dict(), time.process_time() - cpu0
 
 

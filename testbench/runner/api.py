@@ -8,8 +8,8 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from testbench.runner.episode import Progress, RunOptions, run_episode
-from testbench.runner.live import LiveOptions
+from testbench.runner.episode import Progress, RunConfig, run_episode
+from testbench.runner.live import LiveConfig
 from testbench.runner.result import Result
 from testbench.scenario import Scenario, load_scenario
 
@@ -23,19 +23,19 @@ def default_out_dir(name: str, prefix: str = "") -> Path:
 
 def run_scenario(
     scenario: Scenario,
-    options: RunOptions | None = None,
+    options: RunConfig | None = None,
     out_dir: Path | None = None,
     record: bool = True,
     progress: Callable[[Progress], None] | None = None,
     source_text: str | None = None,
     overrides: Sequence[str] = (),
     record_format: str = "mcap",
-    live: LiveOptions | None = None,
+    live: LiveConfig | None = None,
 ) -> Result:
     """Run a loaded scenario; write result.json (and run.mcap, topdown.png) into out_dir.
     record_format "ros2" also converts run.mcap into a ROS 2 bag in out_dir/ros2/; `live`
     serves the episode over the Foxglove WebSocket protocol while it runs."""
-    options = options or RunOptions()
+    options = options or RunConfig()
     for warning in scenario.warnings:  # what validate warns about, said once before the run
         log.warning("%s", warning)
     out = out_dir or default_out_dir(scenario.name)
@@ -78,7 +78,7 @@ def run(path: str | Path, **overrides: Any) -> Result:
     text = Path(path).read_text(encoding="utf-8")
     return run_scenario(
         scenario,
-        RunOptions(seed=seed, base=base),
+        RunConfig(seed=seed, base=base),
         Path(out_dir) if out_dir else None,
         record,
         source_text=text,

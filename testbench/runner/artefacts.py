@@ -19,8 +19,8 @@ import numpy as np
 
 from gcvln.types import Pose2D, PoseStamped, RgbdFrame, Twist
 from testbench.runner.context import EpisodeContext
-from testbench.runner.episode import EpisodeTrace, RunOptions
-from testbench.runner.live import LiveOptions
+from testbench.runner.episode import EpisodeTrace, RunConfig
+from testbench.runner.live import LiveConfig
 from testbench.runner.result import Result
 from testbench.scenario import Scenario
 from testbench.sim.simulation import Simulation
@@ -150,10 +150,10 @@ class ArtefactWriter:
         scenario: Scenario,
         source_text: str | None,
         overrides: Sequence[str],
-        options: RunOptions,
+        options: RunConfig,
         record: bool,
         record_format: str = "mcap",
-        live: LiveOptions | None = None,
+        live: LiveConfig | None = None,
     ) -> None:
         from testbench.errors import BadInputError
 

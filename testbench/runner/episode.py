@@ -29,7 +29,7 @@ from testbench.runner.metrics import episode_metrics
 from testbench.runner.result import Result
 from testbench.runner.simulated_steps import SimulatedSteps
 from testbench.scenario import Scenario
-from testbench.sim.simulation import SensorSettings, Simulation
+from testbench.sim.simulation import SensorConfig, Simulation
 
 log = logging.getLogger(__name__)
 
@@ -37,7 +37,7 @@ CONTROL_RATE_HZ = 20.0
 
 
 @dataclass(frozen=True)
-class RunOptions:
+class RunConfig:
     """How to run an episode (the `testbench run` flags that are not scenario overrides)."""
 
     seed: int | None = None
@@ -69,12 +69,12 @@ class EpisodeTrace(LoopTrace):
 
 def run_episode(
     scenario: Scenario,
-    options: RunOptions | None = None,
+    options: RunConfig | None = None,
     progress: Callable[[Progress], None] | None = None,
     recorder_factory: Callable[[EpisodeContext, Simulation, Any, Any], Any] | None = None,
 ) -> tuple[Result, EpisodeTrace, EpisodeContext]:
     """Run one scenario to its end and return its result, trace and context."""
-    options = options or RunOptions()
+    options = options or RunConfig()
     seed = scenario.seed if options.seed is None else int(options.seed)
     robot: RobotModel = find_robot(scenario.robot.model)
     ctx = build_context(scenario, robot, seed)
@@ -85,7 +85,7 @@ def run_episode(
         ctx.layout,
         robot,
         ctx.start,
-        SensorSettings.from_any(scenario.sensors),
+        SensorConfig.from_scenario(scenario.sensors),
         scenario.faults,
         seed=seed,
         gui=options.gui,
@@ -135,7 +135,7 @@ def _loop(
     agent: Agent,
     ctx: EpisodeContext,
     config: AgentConfig,
-    options: RunOptions,
+    options: RunConfig,
     trace: EpisodeTrace,
     progress: Callable[[Progress], None] | None,
     recorder: Any,
@@ -176,7 +176,7 @@ def episode_result(
     collisions: int,
     sim_time_s: float,
     wall_time_s: float,
-    options: RunOptions,
+    options: RunConfig,
 ) -> Result:
     """The Result of an episode from its trace (world frame) and ground truth in `ctx`; the
     on-robot runner builds its result.json through this too."""
@@ -223,4 +223,4 @@ def episode_result(
     return result
 
 
-__all__ = ["EpisodeTrace", "Progress", "RunOptions", "episode_result", "run_episode"]
+__all__ = ["EpisodeTrace", "Progress", "RunConfig", "episode_result", "run_episode"]

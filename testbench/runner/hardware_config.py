@@ -42,7 +42,7 @@ Positive = Annotated[float, Strict(), Field(gt=0.0)]
 Fraction = Annotated[float, Strict(), Field(ge=0.0, le=1.0)]
 
 
-class CanBase(StrictModel):
+class CanBaseConfig(StrictModel):
     """The Hexmove base on a CAN bus (python-can)."""
 
     backend: Literal["can"]
@@ -57,7 +57,7 @@ class CanBase(StrictModel):
         return f"CAN {self.interface}:{self.channel} at {self.bitrate} bit/s"
 
 
-class SerialBase(StrictModel):
+class SerialBaseConfig(StrictModel):
     """The Hexmove base through the CAN2COM hub (USB serial)."""
 
     backend: Literal["serial"]
@@ -156,7 +156,7 @@ class TorchScriptDetectorConfig(StrictModel):
         return f"torchscript {self.path} on {self.device} (score >= {self.score_threshold:g})"
 
 
-BaseConfig = Annotated[CanBase | SerialBase, Field(discriminator="backend")]
+BaseConfig = Annotated[CanBaseConfig | SerialBaseConfig, Field(discriminator="backend")]
 DetectorConfig = Annotated[
     HttpDetectorConfig | TorchScriptDetectorConfig, Field(discriminator="backend")
 ]
@@ -257,14 +257,14 @@ def _hardware_cases(failure: ValidationFailure, source: Source) -> Issue | None:
 
 __all__ = [
     "HARDWARE_FORMAT",
-    "CanBase",
+    "CanBaseConfig",
     "ControlConfig",
     "DetectorConfig",
     "HardwareConfig",
     "HttpDetectorConfig",
     "OrbbecCameraConfig",
     "RealsensePoseConfig",
-    "SerialBase",
+    "SerialBaseConfig",
     "TorchScriptDetectorConfig",
     "load_hardware_config",
     "parse_hardware_config",

@@ -22,7 +22,7 @@ DEFAULT_LIVE_PORT = 8765
 
 
 @dataclass(frozen=True)
-class LiveOptions:
+class LiveConfig:
     """Where to serve the live view; announce(url) is called once the server listens."""
 
     host: str = DEFAULT_LIVE_HOST
@@ -54,7 +54,7 @@ def check_port_free(host: str, port: int) -> None:
 class LiveServer:
     """A Foxglove WebSocket server on `context` (the recorder's); stop() ends it."""
 
-    def __init__(self, context: Any, options: LiveOptions, name: str = "testbench") -> None:
+    def __init__(self, context: Any, options: LiveConfig, name: str = "testbench") -> None:
         import foxglove
         from foxglove.websocket import Capability
 
@@ -93,4 +93,4 @@ class LiveServer:
             self._server.stop()
 
 
-__all__ = ["DEFAULT_LIVE_HOST", "DEFAULT_LIVE_PORT", "LiveOptions", "LiveServer", "check_port_free"]
+__all__ = ["DEFAULT_LIVE_HOST", "DEFAULT_LIVE_PORT", "LiveConfig", "LiveServer", "check_port_free"]

@@ -97,7 +97,7 @@ log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
-class RecorderOptions:
+class RecorderConfig:
     """Rates and encoding. A rate of None records every sample given; depth and map are
     thinned by default to keep a run under 50 MB per simulated minute."""
 
@@ -157,10 +157,10 @@ class EpisodeRecorder(ClosesOnExit):
         seed: int = 0,
         agent: str = "gcvln",
         scenario_file: str = "",
-        options: RecorderOptions | None = None,
+        options: RecorderConfig | None = None,
     ) -> None:
         self.path = Path(path) if path is not None else None
-        self.options = options or RecorderOptions()
+        self.options = options or RecorderConfig()
         if not 1 <= self.options.jpeg_quality <= 100:
             raise BadInputError(f"jpeg_quality must be 1..100, got {self.options.jpeg_quality}")
         compression = {
@@ -756,7 +756,7 @@ __all__ = [
     "ObjectMark",
     "PlanSnapshot",
     "PlanWaypoint",
-    "RecorderOptions",
+    "RecorderConfig",
     "depth_to_mm",
     "matrix_quaternion",
     "occupancy_values",

@@ -179,7 +179,7 @@ def run_job(job: SuiteJob) -> dict[str, Any]:
     """Run one job (in a worker process); never raises: a crash becomes an `error` row."""
     logging.basicConfig(level=logging.WARNING)
     from testbench.runner.api import run_scenario
-    from testbench.runner.episode import RunOptions
+    from testbench.runner.episode import RunConfig
     from testbench.scenario.loader import parse_scenario
 
     try:
@@ -190,7 +190,7 @@ def run_job(job: SuiteJob) -> dict[str, Any]:
         scenario._source_path = Path(job.path)  # as load_scenario does: results name the file
         result = run_scenario(
             scenario,
-            RunOptions(seed=job.seed),
+            RunConfig(seed=job.seed),
             Path(job.out_dir),
             record=job.record,
             source_text=text,

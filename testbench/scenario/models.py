@@ -249,7 +249,7 @@ class Limits(StrictModel):
     )
 
 
-class CameraSettings(StrictModel):
+class CameraConfig(StrictModel):
     """The RGB-D camera's nominal model (defaults: robot.yaml preset sim_default)."""
 
     width: Annotated[int, Strict(), Field(ge=CAMERA_MIN_PX[0], le=CAMERA_MAX_PX[0])] = Field(
@@ -272,16 +272,16 @@ class CameraSettings(StrictModel):
     )
 
 
-class PoseSettings(StrictModel):
+class PoseConfig(StrictModel):
     """The pose sensor's nominal model (default: the T265 drift in robot.yaml)."""
 
     drift_per_m: Drift = Field(0.01, description="nominal drift, metres per metre driven")
 
 
-class DetectorSettings(StrictModel):
+class SimDetectorConfig(StrictModel):
     """The simulated detector's model: a preset and any of its parameters overridden.
 
-    Parameter names and meanings: testbench.sim.detector_model.DetectorParams and
+    Parameter names and meanings: testbench.sim.detector_model.DetectorModelConfig and
     docs/perception-model.md; None keeps the preset's value.
     """
 
@@ -315,9 +315,11 @@ class DetectorSettings(StrictModel):
 class Sensors(StrictModel):
     """The sensors' nominal models; faults add degradations on top."""
 
-    camera: CameraSettings = Field(default_factory=lambda: CameraSettings.model_validate({}))
-    pose: PoseSettings = Field(default_factory=lambda: PoseSettings.model_validate({}))
-    detector: DetectorSettings = Field(default_factory=lambda: DetectorSettings.model_validate({}))
+    camera: CameraConfig = Field(default_factory=lambda: CameraConfig.model_validate({}))
+    pose: PoseConfig = Field(default_factory=lambda: PoseConfig.model_validate({}))
+    detector: SimDetectorConfig = Field(
+        default_factory=lambda: SimDetectorConfig.model_validate({})
+    )
 
 
 class Agent(StrictModel):

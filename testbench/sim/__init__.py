@@ -36,20 +36,16 @@ def _import_pybullet_quietly() -> None:
 
 _import_pybullet_quietly()
 
-from testbench.sim.camera import CameraSettings  # noqa: E402 (after the quiet import)
-from testbench.sim.faults import Fault, FaultSchedule  # noqa: E402
-from testbench.sim.pose_sensor import PoseSettings  # noqa: E402
-from testbench.sim.simulation import PHYSICS_RATE_HZ, SensorSettings, Simulation  # noqa: E402
+from testbench.sim.faults import Fault, FaultSchedule  # noqa: E402 (after the quiet import)
+from testbench.sim.simulation import PHYSICS_RATE_HZ, SensorConfig, Simulation  # noqa: E402
 from testbench.sim.world import BACKGROUND_ID, InstanceInfo  # noqa: E402
 
 __all__ = [
     "BACKGROUND_ID",
     "PHYSICS_RATE_HZ",
-    "CameraSettings",
     "Fault",
     "FaultSchedule",
     "InstanceInfo",
-    "PoseSettings",
-    "SensorSettings",
+    "SensorConfig",
     "Simulation",
 ]

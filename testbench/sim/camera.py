@@ -14,7 +14,6 @@ from __future__ import annotations
 import logging
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
@@ -22,6 +21,7 @@ import pybullet as p
 
 from gcvln.types import CameraIntrinsics, Pose2D, Pose3D, RgbdFrame
 from testbench.robot_model import CameraModel
+from testbench.scenario.models import CameraConfig
 from testbench.sim.faults import FaultSchedule
 from testbench.sim.transforms import planar_matrix, pose3d_from_matrix, rpy_matrix
 
@@ -33,26 +33,6 @@ RENDER_NEAR_M = 0.05
 LINK_TO_OPTICAL = rpy_matrix(-math.pi / 2.0, 0.0, -math.pi / 2.0)
 # The frame's `rgb` when nothing consumes colour (SimCamera.color False): no pixels at all.
 NO_COLOR = np.zeros((0, 0, 3), dtype=np.uint8)
-
-
-@dataclass(frozen=True)
-class CameraSettings:
-    """The scenario's `sensors.camera`: resolution (px), frame rate (Hz), nominal depth noise."""
-
-    width: int = 320
-    height: int = 200
-    rate_hz: float = 5.0
-    depth_noise: bool = True
-    latency_s: float = 0.0  # capture to arrival at the host (s)
-    clock_offset_s: float = 0.0  # camera clock minus pose clock (s)
-
-    def __post_init__(self) -> None:
-        if self.width <= 0 or self.height <= 0 or self.rate_hz <= 0:
-            raise ValueError(f"camera width, height and rate_hz must be positive: {self}")
-        if not (self.latency_s >= 0.0 and math.isfinite(self.latency_s)):
-            raise ValueError(f"camera latency_s must be a finite number >= 0: {self}")
-        if not math.isfinite(self.clock_offset_s):
-            raise ValueError(f"camera clock_offset_s must be finite: {self}")
 
 
 def projection_from_intrinsics(k: CameraIntrinsics, near_m: float, far_m: float) -> list[float]:
@@ -99,7 +79,7 @@ class SimCamera:
         self,
         client_id: int,
         model: CameraModel,
-        settings: CameraSettings,
+        config: CameraConfig,
         faults: FaultSchedule,
         world_base_pose: Callable[[], Pose2D],
         odom_base_pose: Callable[[], Pose2D],
@@ -109,8 +89,8 @@ class SimCamera:
     ) -> None:
         self._cid = client_id
         self.model = model
-        self.settings = settings
-        self.intrinsics = model.intrinsics(settings.width, settings.height)
+        self.config = config
+        self.intrinsics = model.intrinsics(config.width, config.height)
         self.min_range_m, self.max_range_m = model.depth_range_m
         self._far_m = self.max_range_m * 1.05
         self._projection = projection_from_intrinsics(self.intrinsics, RENDER_NEAR_M, self._far_m)
@@ -238,6 +218,6 @@ class SimCamera:
         return pose3d_from_matrix(planar_matrix(odom.x, odom.y, odom.yaw) @ self._base_to_optical)
 
     def _sigma_at_2m(self, now_s: float) -> float:
-        nominal = self.model.depth_noise_sigma_at_2m_m if self.settings.depth_noise else 0.0
+        nominal = self.model.depth_noise_sigma_at_2m_m if self.config.depth_noise else 0.0
         extra = self._faults.quadrature("depth_noise", now_s, "sigma_at_2m")
         return math.hypot(nominal, extra)

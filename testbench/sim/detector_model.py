@@ -63,7 +63,7 @@ RARE_CLASSES = frozenset({"fireplace", "staircase"})
 
 
 @dataclass(frozen=True)
-class DetectorParams:
+class DetectorModelConfig:
     """One detector model (docs/perception-model.md); the defaults are the ideal detector."""
 
     preset: str = "ideal"
@@ -104,9 +104,9 @@ class DetectorParams:
         return self.recall * self.class_factor(class_name) * size
 
 
-IDEAL = DetectorParams()
+IDEAL = DetectorModelConfig()
 # Calibration: docs/perception-model.md (open-vocabulary detector figures and the measurement).
-TYPICAL = DetectorParams(
+TYPICAL = DetectorModelConfig(
     preset="typical",
     recall=0.90,
     medium_factor=0.80,
@@ -127,7 +127,7 @@ TYPICAL = DetectorParams(
     mask_edge_px=2,
     latency_s=0.2,
 )
-HARSH = DetectorParams(
+HARSH = DetectorModelConfig(
     preset="harsh",
     recall=0.75,
     medium_factor=0.65,
@@ -148,18 +148,18 @@ HARSH = DetectorParams(
     mask_edge_px=4,
     latency_s=0.5,
 )
-PRESETS: Mapping[str, DetectorParams] = {"ideal": IDEAL, "typical": TYPICAL, "harsh": HARSH}
+PRESETS: Mapping[str, DetectorModelConfig] = {"ideal": IDEAL, "typical": TYPICAL, "harsh": HARSH}
 # The precision (all classes pooled) each preset is calibrated to on views of library worlds
 # prompted with their objects' labels (tests/perception/test_detector_model.py measures it).
 STATED_PRECISION: Mapping[str, float] = {"ideal": 1.0, "typical": 0.75}
 
 
-def detector_params(settings: Any = None) -> DetectorParams:
-    """The model of a scenario's `sensors.detector` (a pydantic DetectorSettings, a mapping
+def detector_model_config(settings: Any = None) -> DetectorModelConfig:
+    """The model of a scenario's `sensors.detector` (a pydantic SimDetectorConfig, a mapping
     {preset: ..., param: value}, or None for ideal). BadInputError for unknown names."""
     if settings is None:
         return IDEAL
-    if isinstance(settings, DetectorParams):
+    if isinstance(settings, DetectorModelConfig):
         return settings
     if hasattr(settings, "model_dump"):
         raw = {k: v for k, v in settings.model_dump().items() if v is not None}
@@ -168,7 +168,7 @@ def detector_params(settings: Any = None) -> DetectorParams:
     name = str(raw.pop("preset", "ideal"))
     if name not in PRESETS:
         raise BadInputError(f"unknown detector preset '{name}'; known: {', '.join(PRESETS)}")
-    known = {f.name for f in fields(DetectorParams)} - {"preset"}
+    known = {f.name for f in fields(DetectorModelConfig)} - {"preset"}
     unknown = sorted(set(raw) - known)
     if unknown:
         raise BadInputError(f"unknown detector parameter(s): {', '.join(unknown)}")
@@ -303,7 +303,7 @@ class DetectorModel:
 
     def __init__(
         self,
-        params: DetectorParams,
+        params: DetectorModelConfig,
         objects: Mapping[int, ObjectGeometry],
         similarity: Similarity,
         threshold: float,

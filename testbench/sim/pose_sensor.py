@@ -19,26 +19,15 @@ Tracking confidence is 3 (high) except during drops (Poisson, confidence_drop_ra
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 from gcvln.types import Pose2D, PoseStamped, Twist, wrap_angle
 from testbench.robot_model import PoseSensorModel
+from testbench.scenario.models import PoseConfig
 from testbench.sim.faults import FaultSchedule
 
 CONFIDENCE_HIGH = 3
 CONFIDENCE_LOW = 1
 NORMAL_BLOCK = 3 * 256
-
-
-@dataclass(frozen=True)
-class PoseSettings:
-    """The scenario's `sensors.pose`: nominal drift as a fraction of distance travelled."""
-
-    drift_per_m: float = 0.01
-
-    def __post_init__(self) -> None:
-        if not (self.drift_per_m >= 0.0 and math.isfinite(self.drift_per_m)):
-            raise ValueError(f"drift_per_m must be a finite number >= 0, got {self.drift_per_m}")
 
 
 class SimPoseSensor:
@@ -47,12 +36,12 @@ class SimPoseSensor:
     def __init__(
         self,
         model: PoseSensorModel,
-        settings: PoseSettings,
+        config: PoseConfig,
         start: Pose2D,
         faults: FaultSchedule,
     ) -> None:
         self.model = model
-        self.settings = settings
+        self.config = config
         self.start = start  # the odom frame's origin in the world frame
         self._start_inv = start.inverse()
         self._faults = faults
@@ -91,7 +80,7 @@ class SimPoseSensor:
         self._last_true = true_pose
         if ds > 0.0:
             self._distance_m += ds
-            k = self.settings.drift_per_m
+            k = self.config.drift_per_m
             if self._faults.faults:
                 k += self._faults.total("odometry_drift", now_s, "per_m")
                 self._faults.note("odometry_drift", now_s, "drifting_steps")

@@ -24,11 +24,12 @@ from testbench.errors import BadInputError
 from testbench.lifetime import ClosesOnExit
 from testbench.rates import PHYSICS_RATE_HZ, steps_per_period
 from testbench.robot_model import RobotModel
-from testbench.sim.camera import CameraSettings, SimCamera
-from testbench.sim.detector_model import IDEAL, Capture, DetectorParams, detector_params
+from testbench.scenario.models import CameraConfig, PoseConfig, Sensors
+from testbench.sim.camera import SimCamera
+from testbench.sim.detector_model import IDEAL, Capture, DetectorModelConfig, detector_model_config
 from testbench.sim.faults import FaultSchedule
 from testbench.sim.pose_history import PoseHistory
-from testbench.sim.pose_sensor import PoseSettings, SimPoseSensor
+from testbench.sim.pose_sensor import SimPoseSensor
 from testbench.sim.robot import BaseMeasurement, SimBase
 from testbench.sim.world import BuiltWorld, InstanceInfo, build_world
 from testbench.world.layout import Layout
@@ -39,12 +40,13 @@ CAPTURES_KEPT = 64  # capture records kept for the detector model (frames in fli
 
 
 @dataclass(frozen=True)
-class SensorSettings:
-    """The scenario's `sensors` block (camera, pose, detector), in the sim's own types."""
+class SensorConfig:
+    """The scenario's `sensors` block as the simulation uses it: the camera and pose models as
+    the scenario states them, the detector's preset resolved into its model's parameters."""
 
-    camera: CameraSettings = field(default_factory=CameraSettings)
-    pose: PoseSettings = field(default_factory=PoseSettings)
-    detector: DetectorParams = IDEAL
+    camera: CameraConfig = field(default_factory=lambda: CameraConfig.model_validate({}))
+    pose: PoseConfig = field(default_factory=lambda: PoseConfig.model_validate({}))
+    detector: DetectorModelConfig = IDEAL
 
     @property
     def frame_delay_s(self) -> float:
@@ -52,25 +54,11 @@ class SensorSettings:
         return self.camera.latency_s + self.detector.latency_s
 
     @classmethod
-    def from_any(cls, sensors: Any) -> SensorSettings:
-        """From a scenario's pydantic `Sensors` (or anything with the same attributes), or None."""
+    def from_scenario(cls, sensors: Sensors | None) -> SensorConfig:
+        """From a scenario's `Sensors` (None: every default)."""
         if sensors is None:
             return cls()
-        if isinstance(sensors, SensorSettings):
-            return sensors
-        cam, pose = sensors.camera, sensors.pose
-        return cls(
-            CameraSettings(
-                int(cam.width),
-                int(cam.height),
-                float(cam.rate_hz),
-                bool(cam.depth_noise),
-                float(getattr(cam, "latency_s", 0.0)),
-                float(getattr(cam, "clock_offset_s", 0.0)),
-            ),
-            PoseSettings(float(pose.drift_per_m)),
-            detector_params(getattr(sensors, "detector", None)),
-        )
+        return cls(sensors.camera, sensors.pose, detector_model_config(sensors.detector))
 
 
 class Simulation(ClosesOnExit):
@@ -88,7 +76,7 @@ class Simulation(ClosesOnExit):
         layout: Layout,
         robot: RobotModel,
         start: Pose2D,
-        sensors: SensorSettings | None = None,
+        sensors: SensorConfig | None = None,
         faults: FaultSchedule | Iterable[Any] = (),
         seed: int = 0,
         gui: bool = False,
@@ -100,7 +88,7 @@ class Simulation(ClosesOnExit):
         # False skips the scheduled renders (an agent that never looks saves ~90 % of the cost);
         # render() still works on demand.
         self.camera_enabled = camera_enabled
-        self.sensors = sensors or SensorSettings()
+        self.sensors = sensors or SensorConfig()
         self.physics_rate_hz = int(physics_rate_hz)
         self.dt_s = 1.0 / self.physics_rate_hz
         self.camera_period_steps = steps_per_period(

@@ -7,7 +7,7 @@ from typing import Any
 import pytest
 
 from testbench.bench.figures_throughput import compare, episodes_per_core_hour
-from testbench.runner.episode import RunOptions, run_episode
+from testbench.runner.episode import RunConfig, run_episode
 from testbench.scenario import load_scenario
 from tests.conftest import SCENARIOS_DIR
 
@@ -28,7 +28,7 @@ def _camera_after(kind: str, full_render: bool) -> Any:
         return None
 
     scenario = load_scenario(HALL, [SHORT, f"agent.kind={kind}"])
-    run_episode(scenario, RunOptions(full_render=full_render), recorder_factory=keep_sim)
+    run_episode(scenario, RunConfig(full_render=full_render), recorder_factory=keep_sim)
     return seen["camera"]
 
 

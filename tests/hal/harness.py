@@ -115,16 +115,17 @@ def make_rig(kind: str, faults: ChassisFaults | None = None) -> Iterator[Rig]:
     elif kind == "sim":
         from testbench.hal import sim_base  # written alongside; joins when present
         from testbench.robot_model import find_robot
-        from testbench.scenario.models import World
-        from testbench.sim.camera import CameraSettings
-        from testbench.sim.pose_sensor import PoseSettings
-        from testbench.sim.simulation import SensorSettings, Simulation
+        from testbench.scenario.models import CameraConfig, PoseConfig, World
+        from testbench.sim.simulation import SensorConfig, Simulation
         from testbench.world.layout import build_layout
 
         layout = build_layout(
             World.model_validate({"rooms": [{"name": "room", "min": [0, 0], "max": [10, 4]}]})
         )
-        sensors = SensorSettings(CameraSettings(64, 40, 5.0, False), PoseSettings(0.0))
+        sensors = SensorConfig(
+            CameraConfig(width=64, height=40, rate_hz=5.0, depth_noise=False),
+            PoseConfig(drift_per_m=0.0),
+        )
         simulation = Simulation(layout, find_robot("hexmove_trigger_a"), Pose2D(2, 2, 0), sensors)
         driver = sim_base.SimBaseDriver(simulation)
         driver.open()

@@ -214,7 +214,7 @@ def test_leaving_the_interpreter_with_the_base_open_stops_it(how: str, status: i
 
 @pytest.mark.parametrize("kind", ["serial", "can"])
 def test_a_stop_signal_during_a_simulated_run_closes_the_hil_base(kind: str) -> None:
-    from testbench.runner.episode import RunOptions, run_episode
+    from testbench.runner.episode import RunConfig, run_episode
     from testbench.scenario import load_scenario
 
     scenario = load_scenario(REPO_ROOT / "scenarios" / "hall.yaml", ["agent.kind=reference"])
@@ -228,7 +228,7 @@ def test_a_stop_signal_during_a_simulated_run_closes_the_hil_base(kind: str) -> 
             os.kill(os.getpid(), signal.SIGTERM)
 
     with pytest.raises(SignalStop) as raised:
-        run_episode(scenario, RunOptions(base=kind), kill_at_1_s, keep_base)
+        run_episode(scenario, RunConfig(base=kind), kill_at_1_s, keep_base)
     assert raised.value.exit_code == 143
     rig = bases[0].rig
     assert not rig.driver.is_open and rig.driver not in STOP_PATH.guarded

@@ -21,11 +21,9 @@ from gcvln.mapping.metrics import dilate, tolerant_iou
 from gcvln.mapping.objects import ObjectInstance
 from gcvln.types import Pose2D, Twist
 from testbench.robot_model import find_robot
-from testbench.scenario.models import World
-from testbench.sim.camera import CameraSettings
+from testbench.scenario.models import CameraConfig, PoseConfig, World
 from testbench.sim.detector import SegmentationDetector
-from testbench.sim.pose_sensor import PoseSettings
-from testbench.sim.simulation import SensorSettings, Simulation
+from testbench.sim.simulation import SensorConfig, Simulation
 from testbench.world.ground_truth import ground_truth
 from testbench.world.layout import Layout, build_layout, polygon_distance
 
@@ -65,7 +63,10 @@ def scan(noise: bool) -> Scan:
     lay = room()
     robot = find_robot("hexmove_trigger_a")
     spec = robot.spec()
-    sensors = SensorSettings(CameraSettings(320, 200, 5.0, noise), PoseSettings(0.0))
+    sensors = SensorConfig(
+        CameraConfig(width=320, height=200, rate_hz=5.0, depth_noise=noise),
+        PoseConfig(drift_per_m=0.0),
+    )
     sim = Simulation(lay, robot, START, sensors, [], seed=3)
     try:
         labels = {i: info.label for i, info in sim.instances.items()}

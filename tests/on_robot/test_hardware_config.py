@@ -8,8 +8,8 @@ import pytest
 
 from testbench.errors import BadInputError
 from testbench.runner.hardware_config import (
-    CanBase,
-    SerialBase,
+    CanBaseConfig,
+    SerialBaseConfig,
     load_hardware_config,
     parse_hardware_config,
 )
@@ -31,7 +31,7 @@ pose:
 
 def test_example_config_loads_with_its_values() -> None:
     config = load_hardware_config(EXAMPLE)
-    assert isinstance(config.base, CanBase)
+    assert isinstance(config.base, CanBaseConfig)
     assert config.base.options() == {"interface": "socketcan", "channel": "can0", "bitrate": 500000}
     assert (config.camera.width, config.camera.height, config.camera.fps) == (640, 400, 30)
     assert config.pose.backend == "realsense" and config.pose.serial_number is None
@@ -40,7 +40,7 @@ def test_example_config_loads_with_its_values() -> None:
 
 def test_serial_base_and_defaults() -> None:
     config = parse_hardware_config(GOOD, "hw.yaml")
-    assert isinstance(config.base, SerialBase)
+    assert isinstance(config.base, SerialBaseConfig)
     assert config.base.options() == {"port": "/dev/ttyUSB0", "baud": 460800}
     assert config.camera.options()["timeout_ms"] == 100
     assert config.control.startup_timeout_s == 5.0

@@ -15,7 +15,7 @@ from testbench.errors import DriverError
 from testbench.runner.on_robot import (
     EXIT_SIGINT,
     EXIT_SIGTERM,
-    LoopSettings,
+    LoopConfig,
     StopRequest,
     drive,
     stop_on_signals,
@@ -77,7 +77,7 @@ def test_pose_silence_holds_still_then_faults() -> None:
     agent = DriveForward(target_x_m=100.0, speed_m_s=0.5)
     try:
         trace = drive(
-            agent, robot.devices, task(), LoopSettings(sensor_timeout_s=2.0), waiter=robot.waiter
+            agent, robot.devices, task(), LoopConfig(sensor_timeout_s=2.0), waiter=robot.waiter
         )
     finally:
         robot.close()

@@ -9,13 +9,13 @@ import pytest
 
 from gcvln.types import Pose2D
 from testbench.errors import BadInputError
-from testbench.scenario.models import DetectorSettings
+from testbench.scenario.models import SimDetectorConfig
 from testbench.sim.detector_model import (
     IDEAL,
     STATED_PRECISION,
     TYPICAL,
     Capture,
-    detector_params,
+    detector_model_config,
     normal_hash,
 )
 from tests.perception.views import (
@@ -49,15 +49,15 @@ def _recall_over_seeds(
 
 
 def test_presets_and_overrides() -> None:
-    assert detector_params(None) is IDEAL and IDEAL.is_ideal
-    assert detector_params(DetectorSettings.model_validate({})).is_ideal
-    typical = detector_params(DetectorSettings.model_validate({"preset": "typical"}))
+    assert detector_model_config(None) is IDEAL and IDEAL.is_ideal
+    assert detector_model_config(SimDetectorConfig.model_validate({})).is_ideal
+    typical = detector_model_config(SimDetectorConfig.model_validate({"preset": "typical"}))
     assert typical == TYPICAL and not typical.is_ideal
-    tuned = detector_params({"preset": "typical", "recall": 0.5, "latency_s": 0.0})
+    tuned = detector_model_config({"preset": "typical", "recall": 0.5, "latency_s": 0.0})
     assert tuned.recall == 0.5 and tuned.latency_s == 0.0 and tuned.related_gain == 0.5
-    assert not detector_params({"preset": "ideal", "recall": 0.8}).is_ideal
+    assert not detector_model_config({"preset": "ideal", "recall": 0.8}).is_ideal
     with pytest.raises(BadInputError, match="preset"):
-        detector_params({"preset": "perfect"})
+        detector_model_config({"preset": "perfect"})
 
 
 def test_typical_reference_recall_per_class_is_the_stated_figure() -> None:

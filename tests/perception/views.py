@@ -15,10 +15,9 @@ from gcvln.perception import LexicalMatcher
 from gcvln.types import Pose2D, RgbdFrame
 from testbench.agents.sim_detector import build_model
 from testbench.scenario import load_scenario
-from testbench.sim.camera import CameraSettings
-from testbench.sim.detector_model import Capture, DetectorModel, DetectorParams
-from testbench.sim.pose_sensor import PoseSettings
-from testbench.sim.simulation import SensorSettings, Simulation
+from testbench.scenario.models import CameraConfig, PoseConfig
+from testbench.sim.detector_model import Capture, DetectorModel, DetectorModelConfig
+from testbench.sim.simulation import SensorConfig, Simulation
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / "scenarios"
@@ -38,15 +37,15 @@ class World:
     views: list[View] = field(default_factory=list)
 
 
-def open_world(name: str, params: DetectorParams, seed: int = 0) -> Simulation:
+def open_world(name: str, params: DetectorModelConfig, seed: int = 0) -> Simulation:
     scenario = load_scenario(SCENARIOS / f"{name}.yaml")
     robot = scenario.robot_model()
-    sensors = SensorSettings(CameraSettings(depth_noise=False), PoseSettings(0.0), params)
+    sensors = SensorConfig(CameraConfig(depth_noise=False), PoseConfig(drift_per_m=0.0), params)
     start = Pose2D(*scenario.robot.start.at, math.radians(scenario.robot.start.yaw))
     return Simulation(scenario.layout(), robot, start, sensors, [], seed=seed)
 
 
-def sample_views(name: str, params: DetectorParams, n_views: int, seed: int = 0) -> World:
+def sample_views(name: str, params: DetectorModelConfig, n_views: int, seed: int = 0) -> World:
     """n_views frames from random free poses, each facing an object of the world (+-25 deg)."""
     scenario = load_scenario(SCENARIOS / f"{name}.yaml")
     sim = open_world(name, params, seed)

@@ -12,10 +12,8 @@ from gcvln.mapping import BevMap, MapConfig
 from gcvln.planning.navigator import LocalNavigator, NavStatus
 from gcvln.types import Pose2D
 from testbench.robot_model import find_robot
-from testbench.scenario.models import World
-from testbench.sim.camera import CameraSettings
-from testbench.sim.pose_sensor import PoseSettings
-from testbench.sim.simulation import SensorSettings, Simulation
+from testbench.scenario.models import CameraConfig, PoseConfig, World
+from testbench.sim.simulation import SensorConfig, Simulation
 from testbench.world.ground_truth import ground_truth
 from testbench.world.layout import build_layout
 
@@ -41,7 +39,10 @@ def test_drives_round_a_corner_without_collision() -> None:
     robot = find_robot("hexmove_trigger_a")
     spec = robot.spec()
     config = AgentConfig()
-    sensors = SensorSettings(CameraSettings(320, 200, 5.0, True), PoseSettings(0.0))
+    sensors = SensorConfig(
+        CameraConfig(width=320, height=200, rate_hz=5.0, depth_noise=True),
+        PoseConfig(drift_per_m=0.0),
+    )
     sim = Simulation(layout, robot, START, sensors, [], seed=1, control_rate_hz=CONTROL_HZ)
     try:
         bev = BevMap(MapConfig.from_config(config, spec))

@@ -18,7 +18,7 @@ from testbench.runner.recorder import (
     ObjectMark,
     PlanSnapshot,
     PlanWaypoint,
-    RecorderOptions,
+    RecorderConfig,
     matrix_quaternion,
     pose2d_matrix,
 )
@@ -131,7 +131,7 @@ def record_synthetic(
     path: Path,
     duration_s: float = 10.0,
     *,
-    options: RecorderOptions | None = None,
+    options: RecorderConfig | None = None,
     collisions_at_s: tuple[float, ...] = (3.0,),
     stop_reason: str = "stopped",
     result: dict[str, object] | None = None,

@@ -14,7 +14,7 @@ from mcap.reader import make_reader
 from gcvln.types import Pose2D
 from testbench.runner.recorder import (
     EpisodeRecorder,
-    RecorderOptions,
+    RecorderConfig,
     depth_to_mm,
     matrix_quaternion,
     occupancy_values,
@@ -171,5 +171,5 @@ def test_a_simulated_minute_stays_under_50_mb(tmp_path: Path) -> None:
     assert mb_per_min < 50.0
     # Even with depth at the camera rate (no thinning) the budget holds at 320x200.
     full = tmp_path / "full.mcap"
-    record_synthetic(full, 20.0, options=RecorderOptions(depth_rate_hz=None, map_rate_hz=None))
+    record_synthetic(full, 20.0, options=RecorderConfig(depth_rate_hz=None, map_rate_hz=None))
     assert full.stat().st_size / 1e6 * 3.0 < 50.0

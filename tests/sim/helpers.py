@@ -7,10 +7,8 @@ from typing import Any
 
 from gcvln.types import Pose2D
 from testbench.robot_model import RobotModel, find_robot
-from testbench.scenario.models import World
-from testbench.sim.camera import CameraSettings
-from testbench.sim.pose_sensor import PoseSettings
-from testbench.sim.simulation import SensorSettings, Simulation
+from testbench.scenario.models import CameraConfig, PoseConfig, World
+from testbench.sim.simulation import SensorConfig, Simulation
 from testbench.world.layout import Layout, build_layout
 
 
@@ -59,7 +57,8 @@ def sim(
     faults: list[dict[str, Any]] | None = None,
     seed: int = 0,
 ) -> Simulation:
-    sensors = SensorSettings(
-        CameraSettings(width, height, rate_hz, noise), PoseSettings(drift_per_m)
+    sensors = SensorConfig(
+        CameraConfig(width=width, height=height, rate_hz=rate_hz, depth_noise=noise),
+        PoseConfig(drift_per_m=drift_per_m),
     )
     return Simulation(lay, robot(), start, sensors, faults or [], seed=seed)

@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 
 from gcvln.types import Pose2D, Twist
+from testbench.scenario.models import PoseConfig
 from testbench.sim.faults import FaultSchedule
-from testbench.sim.pose_sensor import PoseSettings, SimPoseSensor
+from testbench.sim.pose_sensor import SimPoseSensor
 
 from .helpers import robot, room_layout, sim
 
@@ -21,7 +22,10 @@ def _drive_straight(
 ) -> SimPoseSensor:
     start = Pose2D(1.0, 2.0, 0.3)
     sensor = SimPoseSensor(
-        robot().sensors.pose, PoseSettings(drift_per_m), start, FaultSchedule(faults or [], seed)
+        robot().sensors.pose,
+        PoseConfig(drift_per_m=drift_per_m),
+        start,
+        FaultSchedule(faults or [], seed),
     )
     c, s = math.cos(start.yaw), math.sin(start.yaw)
     steps = round(distance_m / STEP_M)

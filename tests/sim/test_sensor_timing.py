@@ -5,18 +5,17 @@ from __future__ import annotations
 import numpy as np
 
 from gcvln.types import Pose2D, RgbdFrame, Twist
-from testbench.sim.camera import CameraSettings
+from testbench.scenario.models import CameraConfig, PoseConfig
 from testbench.sim.pose_history import PoseHistory
-from testbench.sim.pose_sensor import PoseSettings
-from testbench.sim.simulation import SensorSettings, Simulation
+from testbench.sim.simulation import SensorConfig, Simulation
 from tests.sim.helpers import robot, room_layout
 
 START = Pose2D(2.0, 2.0, 0.0)
 
 
 def _sim(latency_s: float = 0.0, faults: list | None = None) -> Simulation:
-    sensors = SensorSettings(
-        CameraSettings(depth_noise=False, latency_s=latency_s), PoseSettings(0.0)
+    sensors = SensorConfig(
+        CameraConfig(depth_noise=False, latency_s=latency_s), PoseConfig(drift_per_m=0.0)
     )
     return Simulation(room_layout(10.0, 4.0), robot(), START, sensors, faults or [])
 

@@ -90,11 +90,11 @@ def _check_detector_preset(name: str) -> None:
         )
     from pydantic import ValidationError
 
-    from testbench.scenario.models import DetectorSettings
+    from testbench.scenario.models import SimDetectorConfig
 
     try:
-        DetectorSettings.model_validate({"preset": name})
+        SimDetectorConfig.model_validate({"preset": name})
     except ValidationError:
-        known = DetectorSettings.model_json_schema()["properties"]["preset"].get("enum")
+        known = SimDetectorConfig.model_json_schema()["properties"]["preset"].get("enum")
         hint = f"; one of {', '.join(known)}" if known else ""
         raise GenerateError(f"--detector-preset {name!r}: not a detector preset{hint}") from None

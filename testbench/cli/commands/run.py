@@ -78,16 +78,16 @@ def run(args: argparse.Namespace) -> int:
 
     from testbench.cli.progress import ProgressLine, print_result_table
     from testbench.runner.api import run_scenario
-    from testbench.runner.episode import RunOptions
+    from testbench.runner.episode import RunConfig
     from testbench.runner.expectations import exit_status
 
     live = None
     if args.live:
-        from testbench.runner.live import LiveOptions, check_port_free
+        from testbench.runner.live import LiveConfig, check_port_free
 
         check_port_free(args.live_host, args.live_port)  # a taken port fails before the run
-        live = LiveOptions(args.live_host, args.live_port, announce=_say_live)
-    options = RunOptions(
+        live = LiveConfig(args.live_host, args.live_port, announce=_say_live)
+    options = RunConfig(
         seed=args.seed, gui=args.gui, realtime=args.realtime, base=args.base or "sim"
     )
     line = ProgressLine(scenario.name, sys.stderr)

@@ -26,7 +26,7 @@ signal while stopping raises SignalStop, a KeyboardInterrupt (the devices are st
 
 Modules: signals (stop requests), pacing (wall-clock waiting), adapters (pose mount, camera
 reader), devices (opening, readiness), detector (the configured detector and its check), task
-(the start frame), camera_mount, agent_setup, trace (the loop's settings and trace), steps
+(the start frame), camera_mount, agent_setup, trace (the loop's configuration and trace), steps
 (the devices as the shared control loop's steps), loop (`drive`), results (result.json, exit
 codes), session (`prepare_on_robot`: an OnRobotConfig to a PreparedRun, whose `drive()` runs
 it). The command itself (the plan printed, the confirmation, the progress line) is
@@ -73,7 +73,7 @@ from testbench.runner.on_robot.session import (
 from testbench.runner.on_robot.signals import Interrupted, StopRequest, stop_on_signals
 from testbench.runner.on_robot.steps import RobotSteps
 from testbench.runner.on_robot.task import OdomContext, Task, reference_path_odom
-from testbench.runner.on_robot.trace import POSE_HOLD_S, DriveTrace, LoopProgress, LoopSettings
+from testbench.runner.on_robot.trace import POSE_HOLD_S, DriveTrace, LoopConfig, LoopProgress
 
 __all__ = [
     "EXIT_BAD_INPUT",
@@ -90,8 +90,8 @@ __all__ = [
     "DriveTrace",
     "Interrupted",
     "LatestFrameReader",
+    "LoopConfig",
     "LoopProgress",
-    "LoopSettings",
     "MountedPoseSource",
     "OdomContext",
     "OnRobotConfig",

@@ -19,7 +19,7 @@ from testbench.runner.on_robot.pacing import Waiter, WallClockWaiter
 from testbench.runner.on_robot.signals import Interrupted, StopRequest
 from testbench.runner.on_robot.steps import RobotSteps
 from testbench.runner.on_robot.task import Task
-from testbench.runner.on_robot.trace import DriveTrace, LoopSettings
+from testbench.runner.on_robot.trace import DriveTrace, LoopConfig
 
 log = logging.getLogger(__name__)
 
@@ -28,7 +28,7 @@ def drive(
     agent: Agent,
     devices: Devices,
     task: Task,
-    settings: LoopSettings | None = None,
+    config: LoopConfig | None = None,
     *,
     stop: StopRequest | None = None,
     waiter: Waiter | None = None,
@@ -42,19 +42,19 @@ def drive(
     at control_rate_hz; the base is serviced (tick) between control steps by `waiter`.
     `camera_mount` (4x4 base_link -> optical) replaces each frame's camera_pose by the latest
     odom pose composed with it (the camera driver does not know the robot's pose)."""
-    settings = settings or LoopSettings()
+    config = config or LoopConfig()
     stop = stop or StopRequest()
     clock = devices.clock
     waiter = waiter or WallClockWaiter(clock)
     trace = DriveTrace()
     trace.record(0.0, task.start)
     needs_camera = bool(getattr(agent, "needs_camera", True))
-    steps = RobotSteps(devices, task, settings, trace, stop, waiter, camera_mount, needs_camera)
+    steps = RobotSteps(devices, task, config, trace, stop, waiter, camera_mount, needs_camera)
     limits = LoopLimits(
         task.time_limit_s,
         task.distance_limit_m,
-        settings.sensor_timeout_s,
-        settings.progress_period_s,
+        config.sensor_timeout_s,
+        config.progress_period_s,
     )
     try:
         run_control_loop(steps, agent, trace, limits, task.goal_distance_m, progress)
@@ -71,7 +71,7 @@ def drive(
         trace.final_command = getattr(devices.base, "commanded", Twist())
         trace.duration_s = clock.now_s() - steps.t0_s
         trace.events, trace.agent_state = agent_events(agent), agent_state(agent)
-    _settle(devices, task, trace, settings, waiter, steps.t0_s)
+    _settle(devices, task, trace, config, waiter, steps.t0_s)
     return trace
 
 
@@ -79,7 +79,7 @@ def _settle(
     devices: Devices,
     task: Task,
     trace: DriveTrace,
-    settings: LoopSettings,
+    config: LoopConfig,
     waiter: Waiter,
     t0_s: float,
 ) -> None:
@@ -87,7 +87,7 @@ def _settle(
     the trace there: a real base coasts, and the metrics are about where it came to rest."""
     clock = devices.clock
     start_s = clock.now_s()
-    period_s = 1.0 / settings.control_rate_hz
+    period_s = 1.0 / config.control_rate_hz
     last: PoseStamped | None = None
 
     def service() -> bool:
@@ -96,7 +96,7 @@ def _settle(
         return True
 
     try:
-        while clock.now_s() - start_s < settings.settle_s:
+        while clock.now_s() - start_s < config.settle_s:
             waiter.wait_until(clock.now_s() + period_s, service)
             pose = devices.pose.read()
             if pose is None:
@@ -105,7 +105,7 @@ def _settle(
             if previous is not None:
                 step_m = previous.pose.distance_to(pose.pose)
                 turn_rad = abs(math.remainder(pose.pose.yaw - previous.pose.yaw, 2 * math.pi))
-                if step_m < settings.settle_step_m and turn_rad < 2 * settings.settle_step_m:
+                if step_m < config.settle_step_m and turn_rad < 2 * config.settle_step_m:
                     break
     except (RuntimeFault, KeyboardInterrupt) as exc:
         log.warning("stopped following the pose after the stop: %s", exc or type(exc).__name__)

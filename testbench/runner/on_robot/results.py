@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from testbench.hal.stop_path import STOP_SIGNALS, signal_exit_status
-from testbench.runner.episode import EpisodeTrace, RunOptions, episode_result
+from testbench.runner.episode import EpisodeTrace, RunConfig, episode_result
 from testbench.runner.expectations import EXIT_FAULT, exit_status
 from testbench.runner.on_robot.task import OdomContext, Task
 from testbench.runner.on_robot.trace import DriveTrace
@@ -55,7 +55,7 @@ def on_robot_result(
         0,
         trace.duration_s,
         wall_time_s,
-        RunOptions(base=base_kind),
+        RunConfig(base=base_kind),
     )
     result.sim_rtf = 1.0  # the robot runs on the wall clock
     return result

@@ -26,7 +26,7 @@ from testbench.runner.on_robot.pacing import Waiter
 from testbench.runner.on_robot.results import exit_code, on_robot_result, write_outputs
 from testbench.runner.on_robot.signals import StopRequest, stop_on_signals
 from testbench.runner.on_robot.task import Task
-from testbench.runner.on_robot.trace import DriveTrace, LoopSettings
+from testbench.runner.on_robot.trace import DriveTrace, LoopConfig
 from testbench.runner.result import Result
 from testbench.scenario import Scenario
 
@@ -96,7 +96,7 @@ class PreparedRun:
         clock = clock or MonotonicClock()
         stop = StopRequest()
         task = Task.from_scenario(self.scenario)
-        settings = LoopSettings(
+        loop_config = LoopConfig(
             control_rate_hz=self.hardware.control.rate_hz, sensor_timeout_s=self.sensor_timeout_s
         )
         wall_start = time.perf_counter()
@@ -111,7 +111,7 @@ class PreparedRun:
                     self.agent,
                     devices,
                     task,
-                    settings,
+                    loop_config,
                     stop=stop,
                     waiter=waiter,
                     camera_mount=camera_mount_matrix(self.robot),

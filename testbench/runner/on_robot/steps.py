@@ -12,7 +12,7 @@ from testbench.runner.on_robot.devices import Devices
 from testbench.runner.on_robot.pacing import Waiter
 from testbench.runner.on_robot.signals import Interrupted, StopRequest
 from testbench.runner.on_robot.task import Task
-from testbench.runner.on_robot.trace import DriveTrace, LoopSettings
+from testbench.runner.on_robot.trace import DriveTrace, LoopConfig
 
 
 @dataclass
@@ -23,7 +23,7 @@ class RobotSteps:
 
     devices: Devices
     task: Task
-    settings: LoopSettings
+    config: LoopConfig
     trace: DriveTrace
     stop: StopRequest
     waiter: Waiter
@@ -42,7 +42,7 @@ class RobotSteps:
 
     @property
     def period_s(self) -> float:
-        return 1.0 / self.settings.control_rate_hz
+        return 1.0 / self.config.control_rate_hz
 
     def _service(self) -> bool:
         self.devices.base.tick()
@@ -89,7 +89,7 @@ class RobotSteps:
     def act(self, action: Action) -> None:
         command = action if isinstance(action, Twist) else Twist()
         latest = self._latest
-        if self._now_s - self._last_pose_s > self.settings.pose_hold_s or (
+        if self._now_s - self._last_pose_s > self.config.pose_hold_s or (
             latest is not None and latest.confidence == 0
         ):
             # Driving on a stale or lost pose is driving blind.

@@ -1,4 +1,4 @@
-"""What the on-robot loop is given (its settings) and what it keeps (the drive trace)."""
+"""What the on-robot loop is given (its configuration) and what it keeps (the drive trace)."""
 
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ LoopProgress = Progress
 
 
 @dataclass(frozen=True)
-class LoopSettings:
+class LoopConfig:
     """Rates and timeouts of the on-robot loop (seconds, hertz)."""
 
     control_rate_hz: float = 20.0
@@ -54,4 +54,4 @@ class DriveTrace(LoopTrace):
         return (self.poses[-1].x, self.poses[-1].y)
 
 
-__all__ = ["POSE_HOLD_S", "DriveTrace", "LoopProgress", "LoopSettings"]
+__all__ = ["POSE_HOLD_S", "DriveTrace", "LoopConfig", "LoopProgress"]
