@@ -31,7 +31,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from gcvln.config import Ablation  # noqa: E402
-from testbench.runner.stats import bootstrap_interval  # noqa: E402
+from testbench.runner.suite.stats import bootstrap_interval  # noqa: E402
 
 # Paper, table 3 (R2R-CE val-unseen): NE, OSR, SR, SPL.
 PAPER = {
@@ -139,7 +139,7 @@ def drive_rows(
 ) -> dict[str, list[dict[str, Any]]]:
     """Full episodes: one sweep over `agent.ablation` (a suite per ablation under
     OUT/agent.ablation=<name>/, OUT/sweep.json and sweep.md); each ablation's result rows."""
-    from testbench.runner.sweep import point_name, run_sweep
+    from testbench.runner.suite.sweep import point_name, run_sweep
 
     def progress(point: str, done: int, total: int, row: dict[str, Any]) -> None:
         outcome = "ok" if row.get("success") else f"fail ({row.get('stop_reason')})"

@@ -22,7 +22,7 @@ KINDS = ("reference", "landmark", "gcvln")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    from testbench.runner.suite import run_suite
+    from testbench.runner.suite.run import run_suite
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=1)

@@ -211,7 +211,7 @@ def run_agent(
     agent: str, folder: Path, out: Path, workers: int, seeds: int, reuse: bool,
     names: set[str],
 ) -> list[dict[str, Any]]:
-    from testbench.runner.suite import run_suite
+    from testbench.runner.suite.run import run_suite
 
     stored = out / "summary.json"
     if reuse and stored.exists():

@@ -75,7 +75,7 @@ def render(summaries: dict[str, dict[str, Any]]) -> str:
 
 
 def run_preset(paths: list[Path], preset: str, seeds: int, workers: int, out: Path) -> list[dict]:
-    from testbench.runner.suite import run_suite
+    from testbench.runner.suite.run import run_suite
 
     summary = run_suite(
         paths,

@@ -70,6 +70,17 @@ def test_an_upward_import_in_testbench_breaks_its_layers(tmp_path: Path) -> None
     assert "testbench.world is not allowed to import testbench.runner" in out.stdout
 
 
+def test_the_runner_evaluation_importing_a_suite_breaks_the_runner_layers(tmp_path: Path) -> None:
+    root = _copy_of_the_sources(tmp_path)
+    metrics = root / "testbench" / "runner" / "evaluation" / "metrics.py"
+    _inject(metrics, "from testbench.runner.suite import run")
+    out = _lint_imports(root)
+    assert out.returncode != 0 and "runner layers" in out.stdout
+    assert "testbench.runner.evaluation is not allowed to import testbench.runner.suite" in (
+        out.stdout
+    )
+
+
 def test_importing_gcvln_loads_no_simulator_or_driver() -> None:
     """At run time too (a dynamic import would escape import-linter)."""
     code = (

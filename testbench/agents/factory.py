@@ -1,6 +1,6 @@
 """Build the perceiving agents (GC-VLN, the landmark baseline) over a detector.
 
-The runner builds an episode's agent (testbench.runner.episode_agent); this module knows how
+The runner builds an episode's agent (testbench.runner.episode.agent_setup); this module knows how
 GC-VLN and the baseline are put together from a scenario, in simulation or on the robot.
 """
 

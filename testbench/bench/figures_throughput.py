@@ -40,7 +40,7 @@ def run_once(
 ) -> tuple[Any, float]:
     """One unrecorded episode in this process: its result.json dict and the CPU seconds."""
     from testbench.runner.api import run_scenario
-    from testbench.runner.episode import RunConfig
+    from testbench.runner.episode.run import RunConfig
     from testbench.scenario import load_scenario
 
     scenario = load_scenario(path, overrides)

@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from testbench.runner.control_loop import Progress
-from testbench.runner.result import Result
+from testbench.runner.evaluation.result import Result
 
 _IMPORTED_AT = time.perf_counter()
 
@@ -74,7 +74,7 @@ def print_result_table(result: Result, stream: TextIO) -> None:
     from rich.console import Console
     from rich.table import Table
 
-    from testbench.runner.failure import describe_failure
+    from testbench.runner.evaluation.failure import describe_failure
 
     title = f"{result.scenario} (seed {result.seed}, agent {result.agent}, base {result.base})"
     table = Table(title=title)

@@ -18,10 +18,10 @@ from typing import Any
 import numpy as np
 
 from gcvln.types import Pose2D, PoseStamped, RgbdFrame, Twist
-from testbench.runner.context import EpisodeContext
-from testbench.runner.episode import EpisodeTrace, RunConfig
-from testbench.runner.live import LiveConfig
-from testbench.runner.result import Result
+from testbench.runner.episode.context import EpisodeContext
+from testbench.runner.episode.run import EpisodeTrace, RunConfig
+from testbench.runner.evaluation.result import Result
+from testbench.runner.recording.live import LiveConfig
 from testbench.scenario import Scenario
 from testbench.sim.simulation import Simulation
 
@@ -108,7 +108,7 @@ class EpisodeRecording:
         self._active_faults = active
 
     def _record_views(self, t_s: float, agent: Any) -> None:
-        from testbench.runner.agent_views import map_of, objects_of, plan_of
+        from testbench.runner.recording.agent_views import map_of, objects_of, plan_of
 
         grid = map_of(agent)
         if grid is not None:
@@ -177,10 +177,10 @@ class ArtefactWriter:
         self.agent = agent
         if not self.record and self.live is None:
             return None
-        from testbench.runner.recorder import EpisodeRecorder
+        from testbench.runner.recording.recorder import EpisodeRecorder
 
         if self.live is not None:
-            from testbench.runner.live import check_port_free
+            from testbench.runner.recording.live import check_port_free
 
             check_port_free(self.live.host, self.live.port)  # before run.mcap is created
 
@@ -198,7 +198,7 @@ class ArtefactWriter:
             scenario_file=str(getattr(self.scenario, "_source_path", "") or ""),
         )
         if self.live is not None:
-            from testbench.runner.live import LiveServer
+            from testbench.runner.recording.live import LiveServer
 
             try:
                 self.live_server = LiveServer(
@@ -225,7 +225,7 @@ class ArtefactWriter:
             self._write_bag()
 
     def _write_bag(self) -> None:
-        from testbench.runner.ros2_export import export_ros2
+        from testbench.runner.ros2.export import export_ros2
 
         try:
             export_ros2(self.out_dir / "run.mcap", self.out_dir / ROS2_BAG_DIR)
@@ -234,8 +234,8 @@ class ArtefactWriter:
 
     def _draw(self, result: Result, trace: EpisodeTrace, ctx: EpisodeContext) -> None:
         from testbench.report.topdown import Outcome, TopdownData, draw_topdown
-        from testbench.runner.agent_views import plan_of
-        from testbench.runner.replay import plan_in_map
+        from testbench.runner.recording.agent_views import plan_of
+        from testbench.runner.recording.replay import plan_in_map
 
         plan = plan_of(self.agent) if self.agent is not None else None
         if plan is not None:
@@ -262,6 +262,6 @@ class ArtefactWriter:
 
 def _map_from_odom(ctx: EpisodeContext) -> Any:
     """4x4 map <- odom: the odom frame is the start pose (drift is not known to the plan)."""
-    from testbench.runner.foxglove_geometry import pose2d_matrix
+    from testbench.runner.recording.foxglove_geometry import pose2d_matrix
 
     return pose2d_matrix(ctx.start)

@@ -68,7 +68,7 @@ class LoopTrace:
     fault: str | None = None
     agent_stopped: bool = False
     control_steps: int = 0  # steps the agent was asked for an action
-    # the agent's events and its search state at the end (testbench.runner.failure_inputs)
+    # the agent's events and its search state at the end (testbench.runner.episode.failure_inputs)
     events: list[dict[str, Any]] = field(default_factory=list)
     agent_state: dict[str, Any] | None = None
 

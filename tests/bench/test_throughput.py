@@ -7,7 +7,7 @@ from typing import Any
 import pytest
 
 from testbench.bench.figures_throughput import compare, episodes_per_core_hour
-from testbench.runner.episode import RunConfig, run_episode
+from testbench.runner.episode.run import RunConfig, run_episode
 from testbench.scenario import load_scenario
 from tests.conftest import SCENARIOS_DIR
 

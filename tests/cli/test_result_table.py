@@ -6,7 +6,7 @@ import io
 import re
 
 from testbench.cli.progress import print_result_table, seconds_since_start
-from testbench.runner.result import Result
+from testbench.runner.evaluation.result import Result
 
 
 def _result(**extra: object) -> Result:

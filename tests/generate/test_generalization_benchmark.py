@@ -75,7 +75,7 @@ def test_markdown_tables_have_a_row_per_agent_and_per_cause() -> None:
 def test_reuse_takes_stored_runs_of_the_same_set(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    import testbench.runner.suite as suite
+    import testbench.runner.suite.run as suite
 
     stored = [_row("gen_s1_0000", True), _row("gen_s1_0001", False)]
     (tmp_path / "summary.json").write_text(json.dumps({"runs": stored}))

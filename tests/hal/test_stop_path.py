@@ -214,7 +214,7 @@ def test_leaving_the_interpreter_with_the_base_open_stops_it(how: str, status: i
 
 @pytest.mark.parametrize("kind", ["serial", "can"])
 def test_a_stop_signal_during_a_simulated_run_closes_the_hil_base(kind: str) -> None:
-    from testbench.runner.episode import RunConfig, run_episode
+    from testbench.runner.episode.run import RunConfig, run_episode
     from testbench.scenario import load_scenario
 
     scenario = load_scenario(REPO_ROOT / "scenarios" / "hall.yaml", ["agent.kind=reference"])

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from testbench.errors import BadInputError
-from testbench.runner.hardware_config import (
+from testbench.runner.on_robot.hardware_config import (
     HttpDetectorConfig,
     TorchScriptDetectorConfig,
     load_hardware_config,

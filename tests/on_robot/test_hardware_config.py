@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from testbench.errors import BadInputError
-from testbench.runner.hardware_config import (
+from testbench.runner.on_robot.hardware_config import (
     CanBaseConfig,
     SerialBaseConfig,
     load_hardware_config,

@@ -24,7 +24,6 @@ from gcvln.types import Twist
 from testbench.cli.on_robot import run_on_robot
 from testbench.errors import BadInputError, DriverError, MissingDependencyError
 from testbench.robot_model import find_robot
-from testbench.runner.hardware_config import load_hardware_config, parse_hardware_config
 from testbench.runner.on_robot import (
     ServicedDetector,
     build_on_robot_agent,
@@ -32,6 +31,7 @@ from testbench.runner.on_robot import (
     open_detector,
     probe_frame,
 )
+from testbench.runner.on_robot.hardware_config import load_hardware_config, parse_hardware_config
 from testbench.scenario import parse_scenario
 from tests.conftest import REPO_ROOT
 from tests.on_robot.detection_server import ServerState, closed_port_url, detection_server

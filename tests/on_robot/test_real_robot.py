@@ -11,8 +11,8 @@ import pytest
 from gcvln.types import Twist
 from testbench.hal.clock import MonotonicClock
 from testbench.robot_model import find_robot
-from testbench.runner.hardware_config import load_hardware_config
 from testbench.runner.on_robot import open_devices
+from testbench.runner.on_robot.hardware_config import load_hardware_config
 from tests.conftest import REPO_ROOT
 
 EXAMPLE = REPO_ROOT / "robots" / "hexmove_urdf" / "hardware.yaml"

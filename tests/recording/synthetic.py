@@ -12,7 +12,7 @@ import numpy.typing as npt
 
 from gcvln.geometry.grid import GridFrame
 from gcvln.types import CameraIntrinsics, Pose2D, Pose3D, RgbdFrame, Twist
-from testbench.runner.recorder import (
+from testbench.runner.recording.recorder import (
     Backtrack,
     EpisodeRecorder,
     ObjectMark,

@@ -12,14 +12,14 @@ import pytest
 from mcap.reader import make_reader
 
 from gcvln.types import Pose2D
-from testbench.runner.recorder import (
+from testbench.runner.recording.recorder import (
     EpisodeRecorder,
     RecorderConfig,
     depth_to_mm,
     matrix_quaternion,
     occupancy_values,
 )
-from testbench.runner.replay import read_topic
+from testbench.runner.recording.replay import read_topic
 from tests.recording.synthetic import CAMERA, SyntheticEpisode, record_synthetic
 
 EXPECTED_SCHEMAS = {

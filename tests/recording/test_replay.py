@@ -10,9 +10,9 @@ import pytest
 
 from gcvln.types import Pose2D
 from testbench.errors import BadInputError
-from testbench.runner.metrics import episode_metrics
-from testbench.runner.recorder import EpisodeRecorder
-from testbench.runner.replay import (
+from testbench.runner.evaluation.metrics import episode_metrics
+from testbench.runner.recording.recorder import EpisodeRecorder
+from testbench.runner.recording.replay import (
     EpisodeTruth,
     episode_truth,
     metrics_differences,

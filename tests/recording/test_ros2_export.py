@@ -15,8 +15,8 @@ from testbench.cli import main
 from testbench.recording import read_messages
 from testbench.robot_model import find_robot
 from testbench.runner.api import run
-from testbench.runner.ros2_convert import LINK_FROM_OPTICAL, transform_matrix
-from testbench.runner.ros2_types import MessageBuilder, typestore
+from testbench.runner.ros2.convert import LINK_FROM_OPTICAL, transform_matrix
+from testbench.runner.ros2.message_types import MessageBuilder, typestore
 from testbench.scenario import load_scenario
 
 HALL = Path(__file__).resolve().parents[2] / "scenarios" / "hall.yaml"
@@ -271,7 +271,7 @@ def test_export_command_writes_a_bag_and_refuses_a_used_folder(
 def test_object_instances_become_labelled_cubes(
     short_recording: tuple[Path, Any], tmp_path: Path
 ) -> None:
-    from testbench.runner.ros2_export import export_ros2
+    from testbench.runner.ros2.export import export_ros2
 
     path, _ = short_recording
     export_ros2(path, tmp_path / "bag", distro="humble", reference_path=False)
@@ -285,7 +285,7 @@ def test_object_instances_become_labelled_cubes(
 
 
 def test_can_frame_definition_and_extended_ids() -> None:
-    from testbench.runner.ros2_convert import can_frame
+    from testbench.runner.ros2.convert import can_frame
 
     store = typestore("humble")
     b = MessageBuilder(store)

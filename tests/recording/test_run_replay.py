@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from testbench.runner.api import run
-from testbench.runner.replay import read_recording, replay
+from testbench.runner.recording.replay import read_recording, replay
 
 HALL = Path(__file__).resolve().parents[2] / "scenarios" / "hall.yaml"
 METRICS = ("success", "ne", "osr", "spl", "ndtw", "sdtw", "path_length", "collisions")

@@ -11,7 +11,7 @@ from matplotlib.image import imread
 from gcvln.types import Pose2D
 from testbench.report.style import COLORS, hex_rgb
 from testbench.report.topdown import Outcome, TopdownData, draw_topdown
-from testbench.runner.recorder import Backtrack, PlanSnapshot, PlanWaypoint
+from testbench.runner.recording.recorder import Backtrack, PlanSnapshot, PlanWaypoint
 from testbench.scenario import parse_scenario
 from testbench.world.layout import build_layout
 from tests.recording.synthetic import SCENARIO_YAML

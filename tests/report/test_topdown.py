@@ -11,7 +11,7 @@ from matplotlib.patches import FancyArrowPatch
 from gcvln.types import Pose2D
 from testbench.report import topdown
 from testbench.report.topdown import TopdownData, draw_topdown
-from testbench.runner.recording_messages import ConstraintRegion, PlanSnapshot, PlanWaypoint
+from testbench.runner.recording.messages import ConstraintRegion, PlanSnapshot, PlanWaypoint
 from tests.sim.helpers import room_layout
 
 FAR_REGION = ConstraintRegion("w1", ((-20.0, -20.0), (30.0, -20.0), (30.0, 25.0)))

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from testbench.runner.expectations import exit_status, unmet_expectations
-from testbench.runner.result import Result
+from testbench.runner.evaluation.expectations import exit_status, unmet_expectations
+from testbench.runner.evaluation.result import Result
 
 
 def result(**kw: object) -> Result:

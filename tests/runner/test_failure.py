@@ -11,14 +11,14 @@ from typing import Any
 
 import pytest
 
-from testbench.runner.failure import (
+from testbench.runner.evaluation.failure import (
     FAILURE_CAUSES,
     FailureFacts,
     TruthObject,
     classify_failure,
     failure_counts,
 )
-from testbench.runner.suite import SuiteJob, error_row, summarise, summary_markdown
+from testbench.runner.suite.run import SuiteJob, error_row, summarise, summary_markdown
 
 HALL = Path(__file__).resolve().parents[2] / "scenarios" / "hall.yaml"
 

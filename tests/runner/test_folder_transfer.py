@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from testbench.errors import BadInputError
-from testbench.runner.folder_transfer import pack_folder, relabel_result, unpack_folder
+from testbench.runner.suite.folder_transfer import pack_folder, relabel_result, unpack_folder
 
 
 def test_round_trip_keeps_every_file_and_byte(tmp_path: Path) -> None:

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from testbench.runner.metrics import (
+from testbench.runner.evaluation.metrics import (
     dtw_distance,
     episode_metrics,
     ndtw,

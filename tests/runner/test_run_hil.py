@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from testbench.runner.api import run
-from testbench.runner.replay import read_recording, read_topic
+from testbench.runner.recording.replay import read_recording, read_topic
 
 HALL = Path(__file__).resolve().parents[2] / "scenarios" / "hall.yaml"
 SPEED_SET = 0x12

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from testbench.runner.api import run
-from testbench.runner.result import TIMING_FIELDS
+from testbench.runner.evaluation.result import TIMING_FIELDS
 
 HALL = Path(__file__).resolve().parents[2] / "scenarios" / "hall.yaml"
 

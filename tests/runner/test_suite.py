@@ -15,8 +15,8 @@ import pytest
 from testbench.cli import main
 from testbench.cli.commands.suite import _row_text
 from testbench.errors import BadInputError, ScenarioError
-from testbench.runner.engines import make_engine
-from testbench.runner.suite import (
+from testbench.runner.suite.engines import make_engine
+from testbench.runner.suite.run import (
     SuiteJob,
     expand_paths,
     plan_jobs,

@@ -19,8 +19,8 @@ from typing import Any
 import pytest
 
 from testbench.cli import main
-from testbench.runner.engines import make_engine
-from testbench.runner.suite import SuiteJob, run_job, run_suite
+from testbench.runner.suite.engines import make_engine
+from testbench.runner.suite.run import SuiteJob, run_job, run_suite
 from tests.conftest import SCENARIOS_DIR
 
 ray = pytest.importorskip("ray")

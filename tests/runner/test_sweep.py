@@ -13,9 +13,9 @@ import pytest
 
 from testbench.cli import main
 from testbench.errors import BadInputError, ScenarioError
-from testbench.runner.stats import bootstrap_interval, wilson_interval
-from testbench.runner.suite import SuiteJob
-from testbench.runner.sweep import (
+from testbench.runner.suite.run import SuiteJob
+from testbench.runner.suite.stats import bootstrap_interval, wilson_interval
+from testbench.runner.suite.sweep import (
     failure_counts,
     grid_points,
     parse_grid,

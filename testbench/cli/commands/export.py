@@ -13,7 +13,7 @@ ORDER = 45
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from testbench.runner.ros2_types import DEFAULT_DISTRO, DISTROS
+    from testbench.runner.ros2.message_types import DEFAULT_DISTRO, DISTROS
 
     parser.add_argument(
         "recording", metavar="RUN.mcap", type=Path, help="a recording of testbench run"
@@ -39,7 +39,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from testbench.runner.ros2_export import export_ros2
+    from testbench.runner.ros2.export import export_ros2
 
     if args.ros2.resolve() == args.recording.resolve():
         raise BadInputError("--ros2 must name a folder, not the recording itself")

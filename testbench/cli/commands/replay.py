@@ -28,7 +28,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from testbench.runner.replay import replay
+    from testbench.runner.recording.replay import replay
 
     output = replay(args.recording, args.out)
     result = output.result

@@ -78,12 +78,12 @@ def run(args: argparse.Namespace) -> int:
 
     from testbench.cli.progress import ProgressLine, print_result_table
     from testbench.runner.api import run_scenario
-    from testbench.runner.episode import RunConfig
-    from testbench.runner.expectations import exit_status
+    from testbench.runner.episode.run import RunConfig
+    from testbench.runner.evaluation.expectations import exit_status
 
     live = None
     if args.live:
-        from testbench.runner.live import LiveConfig, check_port_free
+        from testbench.runner.recording.live import LiveConfig, check_port_free
 
         check_port_free(args.live_host, args.live_port)  # a taken port fails before the run
         live = LiveConfig(args.live_host, args.live_port, announce=_say_live)

@@ -29,7 +29,7 @@ def run(args: argparse.Namespace) -> int:
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from testbench.errors import BadInputError
-    from testbench.runner.suite import run_suite
+    from testbench.runner.suite.run import run_suite
 
     if args.workers < 1:
         raise BadInputError(f"--workers must be at least 1, got {args.workers}")
@@ -73,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _row_text(row: dict[str, Any]) -> str:
-    from testbench.runner.suite import verdict
+    from testbench.runner.suite.run import verdict
 
     reached = "reached the goal" if row.get("success") else "did not reach the goal"
     retried = f", retried after {row['retried']}" if row.get("retried") else ""

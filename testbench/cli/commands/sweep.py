@@ -39,7 +39,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Exit 0 when every run produced a result (met expectations or not), 1 if any run
     crashed or lost its worker, 2 for bad input."""
-    from testbench.runner.sweep import run_sweep
+    from testbench.runner.suite.sweep import run_sweep
 
     successes: dict[str, list[bool]] = {}
 

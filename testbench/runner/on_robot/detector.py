@@ -23,7 +23,7 @@ from gcvln.errors import PerceptionError
 from gcvln.ports import Detector
 from gcvln.types import CameraIntrinsics, Detection, Pose3D, RgbdFrame
 from testbench.errors import BadInputError, DriverError, MissingDependencyError
-from testbench.runner.hardware_config import (
+from testbench.runner.on_robot.hardware_config import (
     DetectorConfig,
     HttpDetectorConfig,
     TorchScriptDetectorConfig,

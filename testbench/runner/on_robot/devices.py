@@ -11,13 +11,13 @@ from gcvln.ports import Clock
 from gcvln.types import Pose2D, PoseStamped, RgbdFrame
 from testbench.errors import BadInputError, DriverError, MissingDependencyError, RuntimeFault
 from testbench.robot_model import RobotModel
-from testbench.runner.hardware_config import HardwareConfig
 from testbench.runner.on_robot.adapters import (
     LatestFrameReader,
     MountedPoseSource,
     close_quietly,
     zero,
 )
+from testbench.runner.on_robot.hardware_config import HardwareConfig
 from testbench.runner.on_robot.pacing import Waiter, WallClockWaiter
 from testbench.runner.on_robot.signals import Interrupted, StopRequest
 

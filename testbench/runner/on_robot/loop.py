@@ -12,7 +12,7 @@ from gcvln.ports import Agent
 from gcvln.types import FloatArray, PoseStamped, Twist
 from testbench.errors import RuntimeFault
 from testbench.runner.control_loop import LoopLimits, Progress, run_control_loop
-from testbench.runner.failure_inputs import agent_events, agent_state
+from testbench.runner.episode.failure_inputs import agent_events, agent_state
 from testbench.runner.on_robot.adapters import zero
 from testbench.runner.on_robot.devices import Devices
 from testbench.runner.on_robot.pacing import Waiter, WallClockWaiter

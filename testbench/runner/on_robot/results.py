@@ -7,11 +7,11 @@ from pathlib import Path
 from typing import Any
 
 from testbench.hal.stop_path import STOP_SIGNALS, signal_exit_status
-from testbench.runner.episode import EpisodeTrace, RunConfig, episode_result
-from testbench.runner.expectations import EXIT_FAULT, exit_status
+from testbench.runner.episode.run import EpisodeTrace, RunConfig, episode_result
+from testbench.runner.evaluation.expectations import EXIT_FAULT, exit_status
+from testbench.runner.evaluation.result import Result
 from testbench.runner.on_robot.task import OdomContext, Task
 from testbench.runner.on_robot.trace import DriveTrace
-from testbench.runner.result import Result
 from testbench.scenario import Scenario
 
 EXIT_BAD_INPUT, EXIT_SIGINT, EXIT_SIGTERM = 2, 130, 143

@@ -12,7 +12,7 @@ from gcvln.ports import Agent, Clock
 from testbench.errors import BadInputError
 from testbench.robot_model import RobotModel
 from testbench.runner.control_loop import Progress
-from testbench.runner.hardware_config import HardwareConfig
+from testbench.runner.evaluation.result import Result
 from testbench.runner.on_robot.agent_setup import (
     build_on_robot_agent,
     label_matcher,
@@ -21,13 +21,13 @@ from testbench.runner.on_robot.agent_setup import (
 from testbench.runner.on_robot.camera_mount import camera_mount_matrix
 from testbench.runner.on_robot.detector import ServicedDetector, open_detector
 from testbench.runner.on_robot.devices import Devices, check_backends, open_devices
+from testbench.runner.on_robot.hardware_config import HardwareConfig
 from testbench.runner.on_robot.loop import drive
 from testbench.runner.on_robot.pacing import Waiter
 from testbench.runner.on_robot.results import exit_code, on_robot_result, write_outputs
 from testbench.runner.on_robot.signals import StopRequest, stop_on_signals
 from testbench.runner.on_robot.task import Task
 from testbench.runner.on_robot.trace import DriveTrace, LoopConfig
-from testbench.runner.result import Result
 from testbench.scenario import Scenario
 
 log = logging.getLogger(__name__)
@@ -141,8 +141,8 @@ def prepare_on_robot(config: OnRobotConfig) -> PreparedRun:
     the server does not answer, 2 when the model does not load), build the agent (exit 2)."""
     from gcvln.config import AgentConfig
     from testbench.robot_model import find_robot
-    from testbench.runner.api import default_out_dir
-    from testbench.runner.hardware_config import load_hardware_config
+    from testbench.runner.on_robot.hardware_config import load_hardware_config
+    from testbench.runner.one_run import default_out_dir
     from testbench.scenario import load_scenario
 
     if config.seed is not None:

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from gcvln.types import FloatArray, Pose2D
-from testbench.runner.metrics import path_length
+from testbench.runner.evaluation.metrics import path_length
 from testbench.scenario import Scenario
 
 

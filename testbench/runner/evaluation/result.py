@@ -14,7 +14,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from testbench.runner.metrics import EpisodeMetrics
+from testbench.runner.evaluation.metrics import EpisodeMetrics
 
 TIMING_FIELDS = ("wall_time_s", "planning_ms_median", "planning_ms_p95", "sim_rtf")
 STOP_REASONS = ("stopped", "search_bound", "time_limit", "distance_limit", "fault")
@@ -49,7 +49,7 @@ class Result(EpisodeMetrics):
     # One entry per scenario fault: type, start_s, end_s, params and the counts of its effects
     # (frames_dropped, frames_withheld, detections_removed, ...).
     faults: list[dict[str, Any]] = field(default_factory=list)
-    # Why the run failed, {cause, stage, node} (testbench.runner.failure); None on success.
+    # Why the run failed, {cause, stage, node} (evaluation.failure); None on success.
     failure: dict[str, Any] | None = None
 
     def to_json_dict(self) -> dict[str, Any]:

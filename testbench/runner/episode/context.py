@@ -12,7 +12,7 @@ from scipy import ndimage
 from gcvln.types import FloatArray, Pose2D
 from testbench.errors import ScenarioError
 from testbench.robot_model import RobotModel
-from testbench.runner.metrics import path_length
+from testbench.runner.evaluation.metrics import path_length
 from testbench.scenario import Scenario
 from testbench.world.ground_truth import GroundTruth, ground_truth
 from testbench.world.layout import Layout, build_layout

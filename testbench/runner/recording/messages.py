@@ -9,7 +9,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass
 from typing import Any, Protocol
 
-from testbench.runner.recording_topics import ODOM_FRAME
+from testbench.runner.recording.topics import ODOM_FRAME
 
 
 @dataclass(frozen=True)

@@ -17,8 +17,8 @@ from pathlib import Path
 from typing import Any
 
 from testbench.errors import BadInputError, MissingDependencyError
-from testbench.runner.engines import JobFn
-from testbench.runner.suite import SuiteJob, error_row
+from testbench.runner.suite.engines import JobFn
+from testbench.runner.suite.run import SuiteJob, error_row
 
 log = logging.getLogger(__name__)
 
@@ -56,7 +56,7 @@ def run_remote(job: SuiteJob, shared_out: bool, job_fn: JobFn) -> tuple[dict[str
     """Body of a Ray task: the run's row and, unless `shared_out`, its folder as a tar."""
     if shared_out:
         return job_fn(job), b""
-    from testbench.runner.folder_transfer import pack_folder, relabel_result
+    from testbench.runner.suite.folder_transfer import pack_folder, relabel_result
 
     with tempfile.TemporaryDirectory(prefix="testbench-run-") as tmp:
         folder = Path(tmp) / "run"
@@ -80,7 +80,7 @@ class RayEngine:
         shared_out: bool = False,
         job_fn: JobFn | None = None,
     ) -> None:
-        from testbench.runner.suite import run_job
+        from testbench.runner.suite.run import run_job
 
         self.workers = workers
         self.address = address
@@ -119,7 +119,7 @@ class RayEngine:
                         continue
                     row, packed = error_row(job, f"{reason} (after a retry)", str(exc)), b""
                 if packed:
-                    from testbench.runner.folder_transfer import unpack_folder
+                    from testbench.runner.suite.folder_transfer import unpack_folder
 
                     unpack_folder(packed, Path(job.out_dir))
                 if i in first_death:

@@ -15,7 +15,7 @@ import cv2
 import numpy as np
 import numpy.typing as npt
 
-from testbench.runner.foxglove_geometry import matrix_quaternion
+from testbench.runner.recording.foxglove_geometry import matrix_quaternion
 
 CAMERA_LINK_FRAME = "camera_link"
 OPTICAL_FRAME = "camera_color_optical_frame"

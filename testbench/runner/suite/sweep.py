@@ -24,11 +24,11 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from testbench.errors import BadInputError, ScenarioError
-from testbench.runner.stats import bootstrap_interval, wilson_interval
-from testbench.runner.suite import SuiteJob, Summary, expand_paths, plan_jobs, write_suite
+from testbench.runner.suite.run import SuiteJob, Summary, expand_paths, plan_jobs, write_suite
+from testbench.runner.suite.stats import bootstrap_interval, wilson_interval
 
 if TYPE_CHECKING:
-    from testbench.runner.engines import Engine
+    from testbench.runner.suite.engines import Engine
 
 SweepProgress = Callable[[str, int, int, dict[str, Any]], None]  # point, done, total, row
 _UNSAFE = re.compile(r"[^A-Za-z0-9._=+-]")
@@ -125,8 +125,8 @@ def run_sweep(
 ) -> SweepResult:
     """Run every grid point's suite on one engine; write each point's folder, sweep.json and
     sweep.md. Every point is checked before anything runs (a bad value is exit 2)."""
-    from testbench.runner.api import default_out_dir
-    from testbench.runner.engines import make_engine
+    from testbench.runner.one_run import default_out_dir
+    from testbench.runner.suite.engines import make_engine
 
     axes = parse_grid(grid)
     files = expand_paths(list(paths))

@@ -20,14 +20,14 @@ import numpy as np
 from gcvln.config import AgentConfig
 from gcvln.ports import Agent
 from testbench.robot_model import RobotModel, find_robot
-from testbench.runner.context import EpisodeContext, build_context
 from testbench.runner.control_loop import LoopLimits, LoopTrace, Progress, run_control_loop
-from testbench.runner.expectations import unmet_expectations
-from testbench.runner.failure import classify_failure
-from testbench.runner.failure_inputs import agent_events, agent_state, failure_facts
-from testbench.runner.metrics import episode_metrics
-from testbench.runner.result import Result
-from testbench.runner.simulated_steps import SimulatedSteps
+from testbench.runner.episode.context import EpisodeContext, build_context
+from testbench.runner.episode.failure_inputs import agent_events, agent_state, failure_facts
+from testbench.runner.episode.steps import SimulatedSteps
+from testbench.runner.evaluation.expectations import unmet_expectations
+from testbench.runner.evaluation.failure import classify_failure
+from testbench.runner.evaluation.metrics import episode_metrics
+from testbench.runner.evaluation.result import Result
 from testbench.scenario import Scenario
 from testbench.sim.simulation import SensorConfig, Simulation
 
@@ -93,8 +93,8 @@ def run_episode(
     )
     recorder = None
     try:
-        from testbench.runner.base_link import open_episode_base
-        from testbench.runner.episode_agent import build_agent
+        from testbench.runner.episode.agent_setup import build_agent
+        from testbench.runner.episode.base_link import open_episode_base
 
         base = open_episode_base(options.base, sim, robot, ctx, seed)
         agent = build_agent(scenario, ctx, robot, config, sim)

@@ -35,8 +35,7 @@ from typing import Any, Literal
 
 from testbench.errors import BadInputError
 from testbench.recording import check_mcap_file, read_messages
-from testbench.runner import ros2_convert as conv
-from testbench.runner.recording_topics import (
+from testbench.runner.recording.topics import (
     TOPIC_BASE_FRAMES,
     TOPIC_CALIBRATION,
     TOPIC_CMD_VEL,
@@ -50,7 +49,8 @@ from testbench.runner.recording_topics import (
     TOPIC_POSE,
     TOPIC_TF,
 )
-from testbench.runner.ros2_types import DEFAULT_DISTRO, MessageBuilder, typestore
+from testbench.runner.ros2 import convert as conv
+from testbench.runner.ros2.message_types import DEFAULT_DISTRO, MessageBuilder, typestore
 
 log = logging.getLogger(__name__)
 
@@ -329,7 +329,7 @@ class _Converter:
     def episode(self, src: Path, *, reference_path: bool) -> None:
         """The bag's custom data (scenario, seed, agent, result) and, if asked, /path/reference
         at t = 0, rebuilt from the embedded scenario as replay does."""
-        from testbench.runner.replay import read_recording, truth_from_recording
+        from testbench.runner.recording.replay import read_recording, truth_from_recording
 
         recording = read_recording(src)
         self.custom_data = {

@@ -11,7 +11,7 @@ from collections.abc import Callable, Generator, Sequence
 from typing import Any, Protocol
 
 from testbench.errors import BadInputError
-from testbench.runner.suite import SuiteJob
+from testbench.runner.suite.run import SuiteJob
 
 ENGINES = ("local", "ray")
 
@@ -41,7 +41,7 @@ def make_engine(
 ) -> Engine:
     """The engine called `name`; BadInputError (exit 2) for an unknown name, Ray options given
     to the local engine, or Ray not installed."""
-    from testbench.runner.suite import run_job
+    from testbench.runner.suite.run import run_job
 
     fn = job_fn or run_job
     if workers < 1:
@@ -51,11 +51,11 @@ def make_engine(
             raise BadInputError("--address needs --engine ray")
         if shared_out:
             raise BadInputError("--shared-out needs --engine ray (local workers write into OUT)")
-        from testbench.runner.engine_local import LocalEngine
+        from testbench.runner.suite.engine_local import LocalEngine
 
         return LocalEngine(workers, fn)
     if name == "ray":
-        from testbench.runner.engine_ray import RayEngine, import_ray
+        from testbench.runner.suite.engine_ray import RayEngine, import_ray
 
         import_ray()  # says which extra to install before anything is planned
         return RayEngine(workers, address=address, shared_out=shared_out, job_fn=fn)

@@ -12,7 +12,7 @@ import numpy as np
 
 from gcvln.agent.views import occupancy_values
 from gcvln.geometry.grid import GridFrame
-from testbench.runner.recording_messages import (
+from testbench.runner.recording.messages import (
     Backtrack,
     ConstraintRegion,
     ObjectMark,

@@ -15,7 +15,7 @@ from gcvln.types import FloatArray
 from testbench.agents.factory import sim_perceiving_agent
 from testbench.errors import BadInputError
 from testbench.robot_model import RobotModel
-from testbench.runner.context import EpisodeContext
+from testbench.runner.episode.context import EpisodeContext
 from testbench.scenario import Scenario
 from testbench.sim.simulation import Simulation
 

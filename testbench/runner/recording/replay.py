@@ -21,10 +21,15 @@ import numpy as np
 from gcvln.types import FloatArray, Pose2D
 from testbench.errors import BadInputError
 from testbench.recording import check_mcap_file, read_messages
-from testbench.runner.foxglove_geometry import pose2d_matrix
-from testbench.runner.metrics import METRIC_KEYS, EpisodeMetrics, GoalDistance, episode_metrics
-from testbench.runner.recording_messages import PlanSnapshot
-from testbench.runner.recording_topics import (
+from testbench.runner.evaluation.metrics import (
+    METRIC_KEYS,
+    EpisodeMetrics,
+    GoalDistance,
+    episode_metrics,
+)
+from testbench.runner.recording.foxglove_geometry import pose2d_matrix
+from testbench.runner.recording.messages import PlanSnapshot
+from testbench.runner.recording.topics import (
     EPISODE_METADATA,
     RESULT_ATTACHMENT,
     SCENARIO_ATTACHMENT,
@@ -289,11 +294,11 @@ def recompute_metrics(recording: Recording, truth: EpisodeTruth) -> EpisodeMetri
 
 def episode_truth(scenario: Scenario, seed: int | None = None) -> EpisodeTruth:
     """The ground truth a scenario's episode is measured against, built exactly as the episode
-    runner builds it (testbench.runner.context.build_context), so replayed metrics equal the
+    runner builds it (testbench.runner.episode.context.build_context), so replayed metrics equal the
     run's: the 5 cm grid inflated by the robot's footprint, the geodesic distance to the goal,
     the geodesic shortest path length and the reference path."""
     from testbench.robot_model import find_robot
-    from testbench.runner.context import build_context
+    from testbench.runner.episode.context import build_context
 
     if scenario.world is None:
         raise BadInputError(

@@ -41,7 +41,7 @@ from gcvln.geometry.grid import GridFrame
 from gcvln.types import CameraIntrinsics, Pose2D, RgbdFrame, Twist
 from testbench.errors import BadInputError
 from testbench.lifetime import ClosesOnExit
-from testbench.runner.foxglove_geometry import (
+from testbench.runner.recording.foxglove_geometry import (
     color,
     depth_to_mm,
     frame_transform,
@@ -53,7 +53,7 @@ from testbench.runner.foxglove_geometry import (
     vector3,
     yaw_quaternion,
 )
-from testbench.runner.recording_messages import (
+from testbench.runner.recording.messages import (
     Backtrack,
     BusFrame,
     ConstraintRegion,
@@ -61,7 +61,7 @@ from testbench.runner.recording_messages import (
     PlanSnapshot,
     PlanWaypoint,
 )
-from testbench.runner.recording_topics import (
+from testbench.runner.recording.topics import (
     BASE_FRAME,
     CAMERA_FRAME,
     EPISODE_METADATA,

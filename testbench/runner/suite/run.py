@@ -1,9 +1,9 @@
 """The scenario suite: every scenario (x seeds) on an engine, summary.json/.md and JUnit.
 
 Each run writes its own artefacts under OUT/<scenario>-seed<N>/; a run that crashes is reported
-as an error for that run and never stops the others. An engine (testbench.runner.engines: local
-worker processes or Ray) only submits jobs and yields (index, row) as runs finish; everything
-after that (progress, summary, JUnit) is one path whatever ran the jobs.
+as an error for that run and never stops the others. An engine (suite.engines: local worker
+processes or Ray) only submits jobs and yields (index, row) as runs finish; everything after
+that (progress, summary, JUnit) is one path whatever ran the jobs.
 """
 
 from __future__ import annotations
@@ -21,10 +21,10 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from testbench.errors import BadInputError, ScenarioError
-from testbench.runner.failure import describe_failure, failure, failure_counts
+from testbench.runner.evaluation.failure import describe_failure, failure, failure_counts
 
 if TYPE_CHECKING:
-    from testbench.runner.engines import Engine
+    from testbench.runner.suite.engines import Engine
 
 log = logging.getLogger(__name__)
 
@@ -178,8 +178,8 @@ def plan_jobs(
 def run_job(job: SuiteJob) -> dict[str, Any]:
     """Run one job (in a worker process); never raises: a crash becomes an `error` row."""
     logging.basicConfig(level=logging.WARNING)
-    from testbench.runner.api import run_scenario
-    from testbench.runner.episode import RunConfig
+    from testbench.runner.episode.run import RunConfig
+    from testbench.runner.one_run import run_scenario
     from testbench.scenario.loader import parse_scenario
 
     try:
@@ -241,8 +241,8 @@ def run_suite(
     `engine` is "local" (worker processes here), "ray" (a local Ray instance with `workers`
     CPUs, or the cluster at `address`), or an Engine; `shared_out`: Ray workers write into OUT
     directly (it is on storage every node sees) instead of sending each run's folder back."""
-    from testbench.runner.api import default_out_dir
-    from testbench.runner.engines import make_engine
+    from testbench.runner.one_run import default_out_dir
+    from testbench.runner.suite.engines import make_engine
 
     files = expand_paths(list(paths))
     runner = (

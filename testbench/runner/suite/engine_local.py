@@ -14,8 +14,8 @@ from collections.abc import Generator, Sequence
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
-from testbench.runner.engines import JobFn
-from testbench.runner.suite import SuiteJob, error_row
+from testbench.runner.suite.engines import JobFn
+from testbench.runner.suite.run import SuiteJob, error_row
 
 RETRY_REASON = "worker died (a worker process of the pool exited)"
 

@@ -9,7 +9,7 @@ from gcvln.types import BaseState, Twist
 from testbench.errors import BadInputError
 from testbench.hal.framelog import FrameRecord
 from testbench.robot_model import RobotModel
-from testbench.runner.context import EpisodeContext
+from testbench.runner.episode.context import EpisodeContext
 from testbench.sim.simulation import Simulation
 
 BASE_KINDS = ("sim", "can", "serial")

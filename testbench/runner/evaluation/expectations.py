@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from testbench.runner.result import Result
+from testbench.runner.evaluation.result import Result
 
 EXIT_OK, EXIT_EXPECTATION_FAILED, EXIT_FAULT = 0, 1, 3
 

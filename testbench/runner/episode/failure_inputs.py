@@ -1,7 +1,7 @@
 """The inputs of the failure classifier, gathered from an episode's agent and ground truth.
 
 Everything handed on is plain data in the odom frame (the agent's own frame), so
-testbench.runner.failure stays a pure function.
+testbench.runner.evaluation.failure stays a pure function.
 """
 
 from __future__ import annotations
@@ -11,10 +11,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from testbench.runner.failure import FailureFacts, TruthObject
+from testbench.runner.evaluation.failure import FailureFacts, TruthObject
 
 if TYPE_CHECKING:
-    from testbench.runner.context import EpisodeContext
+    from testbench.runner.episode.context import EpisodeContext
 
 
 def agent_events(agent: Any) -> list[dict[str, Any]]:
