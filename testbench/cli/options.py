@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 
 def add_set_option(parser: argparse.ArgumentParser, help_text: str) -> None:
@@ -14,6 +15,13 @@ def add_set_option(parser: argparse.ArgumentParser, help_text: str) -> None:
         default=[],
         metavar="KEY=VALUE",
         help=help_text,
+    )
+
+
+def add_recording_argument(parser: argparse.ArgumentParser) -> None:
+    """The RUN.mcap positional (`replay`, `export`) into args.recording (a Path)."""
+    parser.add_argument(
+        "recording", metavar="RUN.mcap", type=Path, help="a recording of testbench run"
     )
 
 
@@ -40,4 +48,4 @@ def add_engine_options(parser: argparse.ArgumentParser) -> None:
     )
 
 
-__all__ = ["add_engine_options", "add_set_option"]
+__all__ = ["add_engine_options", "add_recording_argument", "add_set_option"]

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from testbench.cli.options import add_recording_argument
 from testbench.errors import BadInputError
 
 NAME = "export"
@@ -15,9 +16,7 @@ ORDER = 45
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     from testbench.runner.ros2.message_types import DEFAULT_DISTRO, DISTROS
 
-    parser.add_argument(
-        "recording", metavar="RUN.mcap", type=Path, help="a recording of testbench run"
-    )
+    add_recording_argument(parser)
     parser.add_argument(
         "--ros2",
         metavar="OUT_DIR",

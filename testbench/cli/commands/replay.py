@@ -6,15 +6,15 @@ import argparse
 import math
 from pathlib import Path
 
+from testbench.cli.options import add_recording_argument
+
 NAME = "replay"
 HELP = "recompute the metrics and redraw the top-down picture from a run.mcap recording"
 ORDER = 40
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "recording", metavar="RUN.mcap", type=Path, help="a recording of testbench run"
-    )
+    add_recording_argument(parser)
     parser.add_argument(
         "--out",
         metavar="DIR",
@@ -28,26 +28,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from testbench.runner.evaluation.metrics import METRIC_KEYS
     from testbench.runner.recording.replay import replay
 
     output = replay(args.recording, args.out)
     result = output.result
     recorded = output.recording.result or {}
-    rows = [
-        ("scenario", result.get("scenario")),
-        ("seed", result.get("seed")),
-        ("agent", result.get("agent")),
-        ("stop_reason", result.get("stop_reason")),
-        ("success", result.get("success")),
-        ("ne", result.get("ne")),
-        ("osr", result.get("osr")),
-        ("spl", result.get("spl")),
-        ("ndtw", result.get("ndtw")),
-        ("sdtw", result.get("sdtw")),
-        ("path_length", result.get("path_length")),
-        ("collisions", result.get("collisions")),
-        ("sim_time_s", result.get("sim_time_s")),
-    ]
+    keys = ("scenario", "seed", "agent", "stop_reason", *METRIC_KEYS, "sim_time_s")
+    rows = [(key, result.get(key)) for key in keys]
     width = max(len(k) for k, _ in rows)
     print(f"{'metric':<{width}}  {'replayed':>10}  {'recorded':>10}")
     for key, value in rows:
