@@ -34,10 +34,11 @@ def _free_port() -> int:
         return int(probe.getsockname()[1])
 
 
-def _testbench(*args: str, **popen: Any) -> subprocess.Popen[str]:
+def _live_run(port: int, out: Path, **popen: Any) -> subprocess.Popen[str]:
+    """`testbench run hall.yaml --live --live-port PORT --out OUT` in a process of its own."""
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    command = [sys.executable, "-m", "testbench", *args]
-    return subprocess.Popen(command, env=env, text=True, **popen)
+    args = ["run", str(HALL), "--live", "--live-port", str(port), "--out", str(out)]
+    return subprocess.Popen([sys.executable, "-m", "testbench", *args], env=env, text=True, **popen)
 
 
 def _connect(port: int, process: subprocess.Popen[str]) -> Any:
@@ -71,17 +72,7 @@ def _decoder(channel: dict[str, Any]) -> Any:
 @pytest.mark.slow
 def test_a_websocket_client_receives_pose_and_images_before_the_run_ends(tmp_path: Path) -> None:
     port = _free_port()
-    process = _testbench(
-        "run",
-        str(HALL),
-        "--live",
-        "--live-port",
-        str(port),
-        "--out",
-        str(tmp_path / "run"),
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-    )
+    process = _live_run(port, tmp_path / "run", stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     try:
         ws = _connect(port, process)
         with ws:
@@ -145,17 +136,7 @@ def test_a_port_in_use_is_bad_input(tmp_path: Path) -> None:
         taken.bind(("127.0.0.1", 0))
         taken.listen()
         port = taken.getsockname()[1]
-        process = _testbench(
-            "run",
-            str(HALL),
-            "--live",
-            "--live-port",
-            str(port),
-            "--out",
-            str(tmp_path / "run"),
-            stdout=subprocess.PIPE,
-            stderr=subprocess.PIPE,
-        )
+        process = _live_run(port, tmp_path / "run", stdout=subprocess.PIPE, stderr=subprocess.PIPE)
         try:
             _, stderr = process.communicate(timeout=120)
         finally:
