@@ -30,6 +30,8 @@ ROS_LOG_LEVELS = {1: 10, 2: 20, 3: 30, 4: 40, 5: 50}  # foxglove.LogLevel -> rcl
 TEXT_HEIGHT_M = 0.25  # rviz sizes text in metres; Foxglove's scale-invariant text is in pixels
 _SCENE_DELETE_ALL = 1  # foxglove.SceneEntityDeletion.Type.ALL
 _LINE_LOOP, _LINE_LIST = 1, 2  # foxglove.LinePrimitive.Type
+# visualization_msgs/Marker types
+ARROW, CUBE, SPHERE, CYLINDER, LINE_STRIP, LINE_LIST, TEXT_VIEW_FACING = 0, 1, 2, 3, 4, 5, 9
 
 
 def ros_frame(frame_id: str) -> str:
@@ -298,30 +300,22 @@ def entity_markers(b: Any, entity: Any) -> list[Any]:
     def add(kind: int, **fields: Any) -> None:
         out.append(_marker(b, hdr, ns, len(out), kind, frame_locked=entity.frame_locked, **fields))
 
-    for cube in entity.cubes:
-        add(
-            1,
-            pose=pose(b, cube.pose),
-            scale=vector3(b, _xyz(cube.size)),
-            color=_color(b, cube.color),
-        )
-    for sphere in entity.spheres:
-        add(
-            2,
-            pose=pose(b, sphere.pose),
-            scale=vector3(b, _xyz(sphere.size)),
-            color=_color(b, sphere.color),
-        )
-    for cylinder in entity.cylinders:
-        add(
-            3,
-            pose=pose(b, cylinder.pose),
-            scale=vector3(b, _xyz(cylinder.size)),
-            color=_color(b, cylinder.color),
-        )
+    # cubes, spheres and cylinders are alike: a pose, a size, a colour
+    for kind, solids in (
+        (CUBE, entity.cubes),
+        (SPHERE, entity.spheres),
+        (CYLINDER, entity.cylinders),
+    ):
+        for solid in solids:
+            add(
+                kind,
+                pose=pose(b, solid.pose),
+                scale=vector3(b, _xyz(solid.size)),
+                color=_color(b, solid.color),
+            )
     for arrow in entity.arrows:
         add(
-            0,
+            ARROW,
             pose=pose(b, arrow.pose),
             scale=vector3(
                 b,
@@ -334,7 +328,7 @@ def entity_markers(b: Any, entity: Any) -> list[Any]:
         if line.type == _LINE_LOOP and points:
             points.append(points[0])
         add(
-            5 if line.type == _LINE_LIST else 4,
+            LINE_LIST if line.type == _LINE_LIST else LINE_STRIP,
             pose=pose(b, line.pose),
             scale=vector3(b, (line.thickness, 0.0, 0.0)),
             color=_color(b, line.color),
@@ -344,7 +338,7 @@ def entity_markers(b: Any, entity: Any) -> list[Any]:
     for text in entity.texts:
         height_m = TEXT_HEIGHT_M if text.scale_invariant else float(text.font_size)
         add(
-            9,
+            TEXT_VIEW_FACING,
             pose=pose(b, text.pose),
             scale=vector3(b, (0.0, 0.0, height_m)),
             color=_color(b, text.color),
