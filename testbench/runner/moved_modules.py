@@ -11,8 +11,9 @@ import importlib.abc
 import importlib.machinery
 import importlib.util
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from types import ModuleType
+from typing import Any
 
 MOVED = {
     f"testbench.runner.{old}": f"testbench.runner.{new}"
@@ -63,10 +64,25 @@ class MovedModuleFinder(importlib.abc.MetaPathFinder, importlib.abc.Loader):
         """Already executed under its new name."""
 
 
+def names_of(module_name: str) -> Callable[[str], Any]:
+    """A package's module `__getattr__` that gives the names of `module_name`, importing it on
+    first use (a package that took the place of a module keeps that module's names)."""
+
+    def getattr_(name: str) -> Any:
+        module = importlib.import_module(module_name)
+        try:
+            return getattr(module, name)
+        except AttributeError:
+            package = module_name.rpartition(".")[0]
+            raise AttributeError(f"module {package!r} has no attribute {name!r}") from None
+
+    return getattr_
+
+
 def install() -> None:
     """Put the finder on sys.meta_path once (after the ordinary finders)."""
     if not any(isinstance(finder, MovedModuleFinder) for finder in sys.meta_path):
         sys.meta_path.append(MovedModuleFinder())
 
 
-__all__ = ["MOVED", "MovedModuleFinder", "install"]
+__all__ = ["MOVED", "MovedModuleFinder", "install", "names_of"]

@@ -8,15 +8,6 @@ The names of `run` are also this package's (`from testbench.runner.episode impor
 run_episode`), imported when first used.
 """
 
-from __future__ import annotations
+from testbench.runner.moved_modules import names_of
 
-import importlib
-from typing import Any
-
-
-def __getattr__(name: str) -> Any:
-    run = importlib.import_module("testbench.runner.episode.run")
-    try:
-        return getattr(run, name)
-    except AttributeError:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
+__getattr__ = names_of("testbench.runner.episode.run")
