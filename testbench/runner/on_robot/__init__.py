@@ -24,13 +24,13 @@ closed (the base's close() sends zero, standby and brake); the process's stop pa
 (testbench.hal.stop_path) also closes the base on an escaped exception or at exit. A second
 signal while stopping raises SignalStop, a KeyboardInterrupt (the devices are still closed).
 
-Modules: signals (stop requests), pacing (wall-clock waiting), adapters (pose mount, camera
-reader), devices (opening, readiness), detector (the configured detector and its check), task
-(the start frame), camera_mount, agent_setup, trace (the loop's configuration and trace), steps
-(the devices as the shared control loop's steps), loop (`drive`), results (result.json, exit
-codes), session (`prepare_on_robot`: an OnRobotConfig to a PreparedRun, whose `drive()` runs
-it). The command itself (the plan printed, the confirmation, the progress line) is
-testbench.cli.on_robot.
+Modules: hardware_config (hardware.yaml, FILE:LINE errors), signals (stop requests), pacing
+(wall-clock waiting), adapters (pose mount, camera reader), devices (opening, readiness),
+detector (the configured detector and its check), task (the start frame), camera_mount,
+agent_setup, trace (the loop's configuration and trace), steps (the devices as the shared
+control loop's steps), loop (`drive`), results (result.json, exit codes), session
+(`prepare_on_robot`: an OnRobotConfig to a PreparedRun, whose `drive()` runs it). The command
+itself (the plan printed, the confirmation, the progress line) is testbench.cli.on_robot.
 """
 
 from testbench.runner.on_robot.adapters import LatestFrameReader, MountedPoseSource
