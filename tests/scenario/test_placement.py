@@ -174,6 +174,7 @@ def test_run_logs_the_warnings_once_before_the_episode(
     caplog: pytest.LogCaptureFixture,
 ) -> None:
     import testbench.runner.api as api
+    import testbench.runner.one_run as one_run
 
     class Started(Exception):
         pass
@@ -181,7 +182,7 @@ def test_run_logs_the_warnings_once_before_the_episode(
     def episode(*args: object, **kwargs: object) -> None:
         raise Started
 
-    monkeypatch.setattr(api, "run_episode", episode)
+    monkeypatch.setattr(one_run, "run_episode", episode)
     text = with_objects(valid_text, "{class: refrigerator, at: [8, 3.55]}")
     scenario = parse_scenario(text, "fridge.yaml")
     assert len(scenario.warnings) == 1
