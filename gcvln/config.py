@@ -57,6 +57,10 @@ class SolverConfig:
     # Project choices: type 6 distance = farther weave object + this, tolerance below.
     weave_extra_distance_m: float = 1.0
     weave_distance_tolerance_m: float = 1.0
+    # "Wait between the bed and the wardrobe" (a weave in the last stage): the stop is in the
+    # gap, within 0.3 x its width + half the tolerance above of its middle (False: just beyond
+    # the gap, as for passing between).
+    stop_in_gap: bool = True
     # Project choice: a stated distance d gets tolerance ratio * d.
     stated_distance_tolerance_ratio: float = 0.5
     # Distance baseline d of a "near" object's type 5 (built into K by build_graph_constraint,
@@ -88,6 +92,13 @@ class SolverConfig:
     # of travel (FMM over free and unknown cells), so a point just behind a wall whose only
     # way round is a long detour is out of P1's domain (0 = no bound, the straight r_max only).
     reach_travel_factor: float = 1.5
+    # A stage longer than r_max ("follow the corridor to the door at its end", 10 m away):
+    # when P1 has no solution within r_max, it is solved once more with r_max reaching the
+    # stage's farthest landmark and landmark_margin_m beyond it (at most stretch_max_factor x
+    # r_max). False: the paper's fixed r_max.
+    stretch_to_landmarks: bool = True
+    landmark_margin_m: float = 3.0
+    stretch_max_factor: float = 4.0
 
     # P1's objective as solve_waypoint shapes it (gcvln/solver/shaping.py; feasible sets
     # unchanged; the agent and `testbench plan` alike). False = the paper's plain objective.
@@ -197,6 +208,25 @@ class RoomsConfig:
     # A room's extent is its marker objects' bounding box grown by this much (about half a
     # room: markers stand along its walls, and the robot standing inside is already "in" it).
     margin_m: float = 2.5
+    # Rooms are regions of the map cut at its doorways (gcvln.agent.room_segments), named by
+    # the marker objects in them; a hall or corridor is a region no marker names. "Into the
+    # kitchen" ends at least enter_depth_m inside its region, "leave the kitchen" (through the
+    # room the stage starts in) between leave_min_m and leave_max_m outside it, and "in the
+    # kitchen, walk 2 m" stays inside it (False: marker centres and boxes, margin_m above).
+    segments: bool = False
+    door_max_width_m: float = 1.3
+    enter_depth_m: float = 0.6
+    leave_min_m: float = 0.5
+    leave_max_m: float = 2.5
+    # With segments: "stop next to the bed" / "between the bed and the wardrobe" ends in the
+    # region the objects stand in (at least object_room_depth_m inside it), not in a doorway
+    # or behind it.
+    same_room_as_object: bool = True
+    # A hall or corridor is a region at most this wide (twice its largest clearance) and this
+    # many times as long as wide.
+    passage_max_width_m: float = 2.6
+    passage_min_elongation: float = 2.5
+    object_room_depth_m: float = 0.3
 
 
 @dataclass(frozen=True)

@@ -123,7 +123,9 @@ class GcvlnAgent:
         self.events = EventLog()
         k = build_graph_constraint(graph, self.config)
         self.order = sort_graph_constraint(k)
-        unlocatable = unlocatable_nodes(k, self.matcher, known_labels)
+        unlocatable = unlocatable_nodes(
+            k, self.matcher, known_labels, passages_located=self.config.rooms.segments
+        )
         self.perception = Perception(
             self.config, robot, detector, self.matcher, detector_prompts(k, unlocatable)
         )
@@ -409,7 +411,10 @@ class GcvlnAgent:
         tic = time.perf_counter()
         last = current.level == len(self.order) - 1
         origin = coords[waypoint_name(self.k.node(current.node).stage - 1)]
-        sols = solver.p1(constraints, origin, current.level, last, (pose.x, pose.y))
+        sols = solver.p1(
+            constraints, origin, current.level, last, (pose.x, pose.y),
+            solver.landmarks(constraints, coords),
+        )  # fmt: skip
         self.planning_ms.append((time.perf_counter() - tic) * 1000.0)
         return sols
 

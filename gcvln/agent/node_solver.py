@@ -29,8 +29,11 @@ from __future__ import annotations
 
 import dataclasses
 import logging
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+
+import numpy as np
 
 from gcvln.agent.events import EventLog
 from gcvln.agent.explore import (
@@ -40,12 +43,16 @@ from gcvln.agent.explore import (
     reachable_domain,
 )
 from gcvln.agent.map_view import MapView
-from gcvln.agent.rooms import room_key, room_markers
+from gcvln.agent.room_locator import RoomLocator
+from gcvln.agent.room_segments import Segmentation, region_band
+from gcvln.agent.rooms import is_passage, room_key, room_markers
 from gcvln.config import AgentConfig
+from gcvln.errors import GcvlnError
 from gcvln.geometry.outline import Outline
 from gcvln.graph import ConstraintType, GraphConstraint, NodeKind, waypoint_name
 from gcvln.graph.library import XY, BoundConstraint, Constraint, EdgeRole
 from gcvln.graph.terms import InsideBoxTerm
+from gcvln.instruction.graph import Direction, Relation
 from gcvln.ports import LabelMatcher
 from gcvln.solver import ClearanceField, ObjectCandidate, make_waypoint_solver, solve_object
 from gcvln.solver import solve_waypoint as solve_p1
@@ -91,11 +98,15 @@ BY_DESIGN = " (by design)"
 
 
 def unlocatable_nodes(
-    k: GraphConstraint, matcher: LabelMatcher, known_labels: Sequence[str] | None
+    k: GraphConstraint,
+    matcher: LabelMatcher,
+    known_labels: Sequence[str] | None,
+    passages_located: bool = False,
 ) -> dict[str, str]:
     """Object and room nodes no map can ever locate, with why: a room the marker prior does not
-    know, or one whose markers (an object whose name) no label of the closed vocabulary
-    `known_labels` names (None: an open vocabulary, anything can be seen)."""
+    know (a passage too unless `passages_located`: config rooms.segments finds halls and
+    corridors by their shape), or one whose markers (an object whose name) no label of the
+    closed vocabulary `known_labels` names (None: an open vocabulary, anything can be seen)."""
     out: dict[str, str] = {}
     for node in k.nodes:
         ref = node.ref
@@ -103,6 +114,8 @@ def unlocatable_nodes(
             continue
         if ref.room:
             markers = room_markers(ref.name)
+            if passages_located and is_passage(ref.name):
+                continue
             if not markers:
                 out[node.name] = f"room '{ref.name}' has no object prior: type 4{BY_DESIGN}"
             elif known_labels is not None and not any(
@@ -161,6 +174,8 @@ class NodeSolver:
         self.relaxed: dict[str, str] = {}
         self.room_bounds: dict[int, tuple[float, float, float, float]] = {}  # stage -> box
         self.solver = make_waypoint_solver(config)
+        self.rooms = RoomLocator(config, matcher.matches)
+        self._by_markers: set[str] = set()  # room nodes solved by their markers' centre
         self._obstacle_cache: tuple[int, ClearanceField] | None = None  # (map version, field)
         for name, why in (unlocatable or {}).items():
             self.relax(name, why)
@@ -192,7 +207,10 @@ class NodeSolver:
         constraints = self.bind_waypoint(name, coords, tree.path_outlines())
         if not any(c.terms for c in constraints):
             return NodeSolve(name, Outcome.STAYS, constraints, (origin,), (), origin, robot_xy)
-        sols = self.p1(constraints, origin, level, level == levels - 1, robot_xy)
+        sols = self.p1(
+            constraints, origin, level, level == levels - 1, robot_xy,
+            self.landmarks(constraints, coords),
+        )  # fmt: skip
         return NodeSolve(name, Outcome.SOLVED, constraints, tuple(sols), (), origin, robot_xy)
 
     def _object(
@@ -213,13 +231,31 @@ class NodeSolver:
         constraints = self.k.bind(name, coords, self.start_yaw_rad)
         direction = self.k.stage_direction_rad(node.stage, coords, self.start_yaw_rad)
         candidates: list[ObjectCandidate] = []
+        if ref.room and self.config.rooms.segments:
+            sols_xy = self._rooms(ref.name, constraints, origin)
+            if sols_xy is None:  # the stage starts in the room: it is where the robot is
+                here = self._start_region_xy(origin)
+                return NodeSolve(name, Outcome.SOLVED, constraints, (here,), (), origin, robot_xy)
+            if not sols_xy and is_passage(ref.name):
+                # No other region looks like the hall: it is the space the robot is in.
+                self.relax(name, f"no other region is the {ref.name}: type 4{BY_DESIGN}")
+                return NodeSolve(name, Outcome.RELAXED, (), (origin,), (), origin, robot_xy)
+            if not sols_xy and self.view.room_extent(ref.name) is not None:
+                # An open plan: its markers stand in the start's region; solved by them.
+                self._by_markers.add(name)
+            else:
+                frontiers = self.frontiers(
+                    node.stage, level, coords, origin, robot_xy, explored_xy, found=bool(sols_xy)
+                )
+                return NodeSolve(
+                    name, Outcome.SOLVED, constraints, tuple(sols_xy), tuple(frontiers), origin,
+                    robot_xy,
+                )  # fmt: skip
         if ref.room:
             extent = self.view.room_extent(ref.name)
             if extent is not None:
                 if extent.contains(origin):
-                    self.relax(
-                        name, f"the stage starts inside the {ref.name}: type 4{BY_DESIGN}"
-                    )
+                    self.relax(name, f"the stage starts inside the {ref.name}: type 4{BY_DESIGN}")
                     if self.config.rooms.inside_bounds:
                         self.room_bounds[node.stage] = extent.box
                     return NodeSolve(
@@ -247,6 +283,102 @@ class NodeSolver:
             name, Outcome.SOLVED, constraints, tuple(sols), tuple(frontiers), origin, robot_xy
         )
 
+    def _segmentation(self) -> Segmentation:
+        return self.rooms.segmentation(self.view.grid, self.view.object_candidates())
+
+    def _rooms(
+        self, room: str, constraints: tuple[BoundConstraint, ...], origin_xy: XY
+    ) -> list[XY] | None:
+        """The regions that may be `room`, as their interior points, best first (those that
+        meet the room node's own constraints first); None when the stage starts in one."""
+        objects = self.view.object_candidates()
+        seg = self._segmentation()
+        if self.rooms.inside(room, origin_xy, seg, objects):
+            return None
+        start = seg.label_at(origin_xy)
+        here = seg.component_at(origin_xy)  # rooms one cannot walk to (outside) are no rooms
+        regions = [
+            r for r in self.rooms.regions_named(room, seg, objects)
+            if r.label != start and (here == 0 or r.component == here)
+        ]  # fmt: skip
+        points = [r.interior_xy for r in regions]
+        if constraints and points:
+            arr = np.asarray(points, dtype=float)
+            ok = np.ones(len(points), dtype=bool)
+            for c in constraints:
+                ok &= c.min(arr) >= 0.0
+            ranked = sorted(zip(points, ok, strict=True), key=lambda t: not t[1])
+            points = [p for p, _ in ranked]
+        return points[: self.config.solver.max_solutions]
+
+    def _start_region_xy(self, origin_xy: XY) -> XY:
+        """The interior point of the region the stage starts in (the start itself if none)."""
+        seg = self._segmentation()
+        region = seg.region(seg.label_at(origin_xy))
+        return origin_xy if region is None else region.interior_xy
+
+    def _room_terms(
+        self, name: str, constraints: tuple[BoundConstraint, ...], coords: Mapping[str, XY]
+    ) -> tuple[BoundConstraint, ...]:
+        """Each constraint from a room node on waypoint `name` becomes its region term
+        (gcvln.agent.room_locator: enter, leave or stay)."""
+        stage = self.k.node(name).stage
+        origin = coords[waypoint_name(stage - 1)]
+        seg: Segmentation | None = None
+        out: list[BoundConstraint] = []
+        placed = False
+        for c in constraints:
+            room = next((p for p in c.spec.parents if self._is_room(p) and p in coords), None)
+            if room is None and self.config.rooms.same_room_as_object:
+                seg = seg or self._segmentation()
+                out.append(self._in_objects_room(c, coords, seg))
+                continue
+            if room is None or room in self.relaxed or room in self._by_markers:
+                out.append(c)
+                continue
+            seg = seg or self._segmentation()
+            ref = self.k.node(room).ref
+            assert ref is not None
+            term = self.rooms.waypoint_term(seg, coords[room], origin, ref.relation, ref.name)
+            out.append(c if term is None else BoundConstraint(c.spec, (term,)))
+            placed = placed or term is not None
+        spec = self.k.graph.stages[stage - 1]
+        if placed and spec.direction is Direction.FRONT and spec.turn_deg is None:
+            # "Leave the bedroom", "head into the kitchen": the room's doorway sets the way,
+            # whatever the robot faces; a stated left, right or back still holds.
+            prev = waypoint_name(stage - 1)
+            out = [c for c in out if not (c.spec.ctype is ConstraintType.ANGLE
+                                          and c.spec.parents == (prev,))]  # fmt: skip
+        return tuple(out)
+
+    def _in_objects_room(
+        self, c: BoundConstraint, coords: Mapping[str, XY], seg: Segmentation
+    ) -> BoundConstraint:
+        """A near or between constraint gains "in the same region as its objects": one stands
+        next to the bed in the bed's room, not behind the wall (or a door) beside it."""
+        if c.spec.relation not in (Relation.NEAR, Relation.WEAVE) or not c.terms:
+            return c
+        objects = [p for p in c.spec.parents if p in coords and self._is_object(p)]
+        labels = {seg.label_at(coords[p], snap_m=0.8) for p in objects}
+        if len(labels) != 1 or 0 in labels:
+            return c
+        term = region_band(seg, labels.pop(), self.config.rooms.object_room_depth_m, math.inf)
+        return BoundConstraint(c.spec, (*c.terms, term))
+
+    def _is_object(self, node_name: str) -> bool:
+        try:
+            node = self.k.node(node_name)
+        except (KeyError, GcvlnError):
+            return False
+        return node.kind is NodeKind.OBJECT
+
+    def _is_room(self, node_name: str) -> bool:
+        try:
+            node = self.k.node(node_name)
+        except (KeyError, GcvlnError):
+            return False
+        return node.ref is not None and node.ref.room
+
     # -- the parts, for the agent's re-solves ---------------------------------------------------
     def bind_waypoint(
         self, name: str, coords: Mapping[str, XY], outlines: Mapping[str, Outline]
@@ -256,6 +388,8 @@ class NodeSolver:
         room it names (config.rooms.inside_bounds)."""
         stage = self.k.node(name).stage
         constraints = self.k.bind(name, coords, self.start_yaw_rad, outlines)
+        if self.config.rooms.segments:
+            constraints = self._room_terms(name, constraints, coords)
         if self.config.solver.object_line_of_sight:
             constraints = add_line_of_sight(
                 self.k, constraints, dict(coords), self.obstacle_field(), outlines,
@@ -275,13 +409,48 @@ class NodeSolver:
         level: int,
         last: bool,
         robot_xy: XY,
+        landmarks_xy: Sequence[XY] = (),
     ) -> list[WaypointSolution]:
         """P1 from origin_xy (the stage's start) over the domain reached from robot_xy; the
-        last waypoint (`last`) counts open space. Seeded by the tree level."""
+        last waypoint (`last`) counts open space. Seeded by the tree level. With no solution
+        within r_max and config solver.stretch_to_landmarks, once more with r_max reaching the
+        stage's farthest landmark (`landmarks_xy`) and beyond it by landmark_margin_m: "follow
+        the corridor to the door at its end" when the door is 10 m away."""
+        sols = self._p1(constraints, origin_xy, level, last, robot_xy, self.config)
+        cfg = self.config.solver
+        if sols or not cfg.stretch_to_landmarks or not landmarks_xy:
+            return sols
+        far = max(math.dist(origin_xy, xy) for xy in landmarks_xy) + cfg.landmark_margin_m
+        far = min(far, cfg.stretch_max_factor * cfg.r_max_m)
+        if far <= cfg.r_max_m:
+            return sols
+        stretched = dataclasses.replace(self.config, solver=dataclasses.replace(cfg, r_max_m=far))
+        return self._p1(constraints, origin_xy, level, last, robot_xy, stretched)
+
+    def _p1(
+        self,
+        constraints: tuple[BoundConstraint, ...],
+        origin_xy: XY,
+        level: int,
+        last: bool,
+        robot_xy: XY,
+        config: AgentConfig,
+    ) -> list[WaypointSolution]:
         return solve_p1(
-            constraints, origin_xy, self.config, self.domain(robot_xy, origin_xy), self.solver,
-            self.config.seed + level, self._clearance(last),
+            constraints, origin_xy, config, self.domain(robot_xy, origin_xy, config),
+            self.solver, config.seed + level, self._clearance(last),
         )  # fmt: skip
+
+    def landmarks(
+        self, constraints: Sequence[BoundConstraint], coords: Mapping[str, XY]
+    ) -> list[XY]:
+        """Where the objects (and rooms) that place a waypoint stand on the branch."""
+        out = []
+        for c in constraints:
+            for p in c.spec.parents:
+                if p in coords and self._is_object(p):
+                    out.append(coords[p])
+        return out
 
     def frontiers(
         self,
@@ -314,10 +483,12 @@ class NodeSolver:
         )  # fmt: skip
         return [f.xy for f in found_points]
 
-    def domain(self, robot_xy: XY, origin_xy: XY) -> ReachableDomain:
+    def domain(
+        self, robot_xy: XY, origin_xy: XY, config: AgentConfig | None = None
+    ) -> ReachableDomain:
         """P1's reachable domain: the cells the robot reaches from robot_xy (unknown space
         beyond the map's edge included: the map grows to cover r_max around both points)."""
-        cfg = self.config
+        cfg = config or self.config
         reach = cfg.solver.r_max_m + 1.0
         grid = self.view.grid
         grid.ensure_covers(

@@ -1,9 +1,11 @@
 """Rooms as graph nodes: where a named room is, inferred from the objects seen in it.
 
-method.md section 3: a small documented prior of the objects that mark a room. A room with a
-prior is solved as the centre of its marker objects on the map; a room the prior does not know
-(hall, corridor, dining room ...) can never be seen by a detector and is relaxed to type 4 by
-the agent, with a logged warning. Map frame (odom for the agent), metres.
+method.md section 3: a documented prior of the objects that mark a room type, with the other
+names of each type. With config rooms.segments the agent finds rooms as regions of its map
+(gcvln.agent.room_segments) and names a region by the markers in it; a passage (hall,
+corridor, foyer ...) is a region no marker names. Without it a room is the centre of its
+marker objects, and one the prior does not know is relaxed to type 4. Map frame (odom for the
+agent), metres.
 """
 
 from __future__ import annotations
@@ -15,30 +17,115 @@ import numpy as np
 
 from gcvln.solver.objects import ObjectCandidate
 
+# The objects that mark a room type (common knowledge of homes and offices, as an LLM would
+# list them). Only words a detector reports as a class of its own: a wardrobe is seen as a
+# cabinet, which stands in any room, so it marks none.
 ROOM_PRIOR: dict[str, tuple[str, ...]] = {
-    "kitchen": ("refrigerator", "sink", "counter"),
-    "bedroom": ("bed",),
-    "bathroom": ("toilet", "bathtub", "sink"),
-    "living room": ("sofa", "tv"),
-    "office": ("desk", "bookshelf"),
+    "kitchen": ("refrigerator", "stove", "oven", "counter", "sink", "microwave"),
+    "bedroom": ("bed", "nightstand"),
+    "bathroom": ("toilet", "bathtub", "shower", "sink"),
+    "living room": ("sofa", "tv", "armchair", "fireplace"),
+    "dining room": ("table", "chair"),
+    "office": ("desk", "bookshelf", "computer"),
+    "meeting room": ("table", "chair", "whiteboard", "projector"),
+    "laundry room": ("washing machine", "dryer"),
 }
+
+# Other names of those room types (lower case; matched whole, or as the name's last words).
+ROOM_SYNONYMS: dict[str, str] = {
+    "kitchenette": "kitchen",
+    "bed room": "bedroom",
+    "guest room": "bedroom",
+    "guest bedroom": "bedroom",
+    "master bedroom": "bedroom",
+    "nursery": "bedroom",
+    "bath room": "bathroom",
+    "restroom": "bathroom",
+    "rest room": "bathroom",
+    "washroom": "bathroom",
+    "lavatory": "bathroom",
+    "toilet": "bathroom",
+    "wc": "bathroom",
+    "shower room": "bathroom",
+    "en suite": "bathroom",
+    "ensuite": "bathroom",
+    "powder room": "bathroom",
+    "sitting room": "living room",
+    "lounge": "living room",
+    "family room": "living room",
+    "tv room": "living room",
+    "den": "living room",
+    "front room": "living room",
+    "drawing room": "living room",
+    "living area": "living room",
+    "living": "living room",
+    "openplan": "living room",
+    "openplan room": "living room",
+    "openplan area": "living room",
+    "openplan living area": "living room",
+    "dining area": "dining room",
+    "study": "office",
+    "home office": "office",
+    "workroom": "office",
+    "work room": "office",
+    "conference room": "meeting room",
+    "boardroom": "meeting room",
+    "board room": "meeting room",
+    "utility room": "laundry room",
+    "laundry": "laundry room",
+}
+
+# Spaces one passes through, which no object marks: located by their shape on the map
+# (gcvln.agent.room_segments), not by a prior of objects.
+PASSAGE_ROOMS: tuple[str, ...] = (
+    "hall", "hallway", "corridor", "foyer", "lobby", "entrance hall", "entrance", "entryway",
+    "entry", "landing", "passage", "passageway", "vestibule", "reception", "reception area",
+    "atrium", "hall way",
+)  # fmt: skip
+
+
+def _words(name: str) -> str:
+    text = name.lower().replace("open-plan", "openplan").replace("open plan", "openplan")
+    words = [w for w in text.replace("_", " ").replace("-", " ").split()
+             if w not in ("the", "a", "an")]  # fmt: skip
+    return " ".join(words)
 
 
 def room_key(name: str) -> str | None:
-    """The prior's key for a room name ("the Kitchen" -> "kitchen"), None when unknown."""
-    words = [w for w in name.lower().replace("_", " ").split() if w not in ("the", "a", "an")]
-    text = " ".join(words)
+    """The prior's key for a room name ("the Kitchen" -> "kitchen", "sitting room" ->
+    "living room"), None when unknown (a passage room included)."""
+    text = _words(name)
     if text in ROOM_PRIOR:
         return text
-    for key in ROOM_PRIOR:
-        if text.endswith(key):
-            return key
+    if text in ROOM_SYNONYMS:
+        return ROOM_SYNONYMS[text]
+    names = sorted([*ROOM_PRIOR, *ROOM_SYNONYMS], key=len, reverse=True)
+    for key in names:
+        if text.endswith(" " + key):
+            return ROOM_SYNONYMS.get(key, key)
     return None
+
+
+def is_passage(name: str) -> bool:
+    """A hall, corridor, foyer ...: a space no object marks (see PASSAGE_ROOMS)."""
+    if room_key(name) is not None:
+        return False
+    text = _words(name)
+    return any(text == p or text.endswith(" " + p) for p in PASSAGE_ROOMS)
 
 
 def room_markers(name: str) -> tuple[str, ...]:
     key = room_key(name)
     return ROOM_PRIOR[key] if key is not None else ()
+
+
+def marker_weights(name: str) -> dict[str, float]:
+    """Each marker of the room's type with how much it tells: 1 over the number of room types
+    that list it (a toilet says bathroom, a sink says kitchen or bathroom)."""
+    return {
+        m: 1.0 / sum(1 for markers in ROOM_PRIOR.values() if m in markers)
+        for m in room_markers(name)
+    }
 
 
 @dataclass(frozen=True)

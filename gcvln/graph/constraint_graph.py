@@ -228,6 +228,7 @@ def build_graph_constraint(graph: InstructionGraph, config: AgentConfig) -> Grap
                         heading_offset_deg=stage.heading_offset_deg,
                         distance_m=config.solver.weave_extra_distance_m,
                         distance_tolerance_m=config.solver.weave_distance_tolerance_m,
+                        in_gap=config.solver.stop_in_gap and t == len(graph.stages),
                     )
                 )
                 continue

@@ -81,6 +81,8 @@ class Constraint:
     (project choice, method.md), since d there follows from the objects' positions.
     from_outline: type 5 measures its distance from the object's outline when one is given to
     `bind` (project choice for near and pass), else from its centre.
+    in_gap: type 6 of the last stage ("wait between the bed and the wardrobe"): the waypoint
+    stands in the gap, near its middle, rather than just beyond it (project choice).
     """
 
     ctype: ConstraintType
@@ -97,6 +99,7 @@ class Constraint:
     relaxed: bool = False
     replaced_from: ConstraintType | None = None
     from_outline: bool = False
+    in_gap: bool = False
 
     @property
     def edges(self) -> tuple[tuple[str, str], ...]:
@@ -269,6 +272,11 @@ def _type6(spec: Constraint, pts: list[XY], ref: float, _: Shapes) -> list[Term]
     # Objects exactly on both sides of u1: the gap direction is undefined, take the stage's.
     phi = _angle_of(total) if np.hypot(*total) > 1e-9 else _heading(spec, ref)
     dphi = 0.5 * math.acos(cos_ab)
+    if spec.in_gap:
+        middle = 0.5 * (u2 + u3)
+        gap = float(np.hypot(*(u3 - u2)))
+        reach = 0.3 * gap + spec.distance_tolerance_m * 0.5
+        return [UpperDistanceTerm((float(middle[0]), float(middle[1])), reach)]
     # Project choice (method.md): the waypoint lies just beyond the gap.
     d = max(na, nb) + spec.distance_m
     return [AngleTerm(pts[0], phi, dphi), DistanceTerm(pts[0], d, spec.distance_tolerance_m)]

@@ -766,6 +766,15 @@ NP_BREAKERS = {
 }
 
 ROOM_WORDS = {
+    "area",
+    "openplan",
+    "vestibule",
+    "atrium",
+    "reception",
+    "kitchenette",
+    "laundry",
+    "boardroom",
+    "entrance hall",
     "bedroom",
     "kitchen",
     "hallway",
@@ -809,12 +818,9 @@ ROOM_WORDS = {
     "mudroom",
     "loft",
     "hallways",
-    "kitchenette",
     "bedrooms",
     "bathrooms",
     "rooms",
-    "vestibule",
-    "atrium",
     "gallery",
     "cellar",
     "stairwell",

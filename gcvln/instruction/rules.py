@@ -217,6 +217,9 @@ def tokenize(text: str, max_chars: int = MAX_INSTRUCTION_CHARS) -> list[str]:
     lowered = stripped.lower().replace("\u2019", "'").replace("`", "'")
     lowered = re.sub(r"\bu[\s-]?turn\b", "uturn", lowered)
     lowered = re.sub(r"\b(left|right)[\s-]hand\b", r"\1", lowered)
+    # "a little" / "a bit" to a side is a slight turn, not an object named "little".
+    lowered = re.sub(r"\ba (little|bit)\b", "slightly", lowered)
+    lowered = re.sub(r"\bopen[\s-]plan\b", "openplan", lowered)
     lowered = lowered.replace("-", " ")
     tokens = _TOKEN.findall(lowered)
     if not any(t.isalpha() for t in tokens):

@@ -31,7 +31,7 @@ _STEP_CELLS = 0.5
 # Points handled per batch (samples per point times this bounds the memory of one call).
 _BATCH = 2048
 # The relations whose object must be in sight of the waypoint it places.
-SIGHT_RELATIONS = frozenset({Relation.NEAR, Relation.PASS, Relation.THROUGH})
+SIGHT_RELATIONS = frozenset({Relation.NEAR, Relation.PASS, Relation.THROUGH, Relation.WEAVE})
 
 
 @dataclass(frozen=True, eq=False)
@@ -109,28 +109,33 @@ def add_line_of_sight(
     out = []
     for c in constraints:
         spec = c.spec
-        target = _sighted_object(k, spec.parents, spec.relation, spec.ctype)
-        if target is None or not c.terms:
+        targets = _sighted_objects(k, spec.parents, spec.relation, spec.ctype)
+        if not targets or not c.terms:
             out.append(c)
             continue
-        term = SightTerm(field, coords[target], (outlines or {}).get(target), skip_m)
-        out.append(BoundConstraint(spec, (*c.terms, term)))
+        terms = [SightTerm(field, coords[t], (outlines or {}).get(t), skip_m) for t in targets]
+        out.append(BoundConstraint(spec, (*c.terms, *terms)))
     return tuple(out)
 
 
-def _sighted_object(
+def _sighted_objects(
     k: GraphConstraint,
     parents: tuple[str, ...],
     relation: Relation | None,
     ctype: ConstraintType,
-) -> str | None:
+) -> list[str]:
+    """The objects the waypoint must see: the first object parent, or every one of a weave
+    ("between the bed and the wardrobe": both in sight)."""
     if relation not in SIGHT_RELATIONS or ctype is ConstraintType.ANY:
-        return None
+        return []
+    found = []
     for name in parents:
         node = k.node(name)
         if node.kind is NodeKind.OBJECT and node.ref is not None and not node.ref.room:
-            return name
-    return None
+            found.append(name)
+            if relation is not Relation.WEAVE:
+                break
+    return found
 
 
 __all__ = ["SIGHT_RELATIONS", "SightTerm", "add_line_of_sight"]

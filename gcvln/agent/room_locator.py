@@ -1,0 +1,184 @@
+"""Which region of the map a named room is, and where a stage that names it may end.
+
+The node solver's rooms (config rooms.segments): the map is cut into regions at its doorways
+(gcvln.agent.room_segments), with the cells of the objects on it counted as room space (rooms
+are walled, not furnished, apart). A region is named by the marker objects standing in it
+(gcvln.agent.rooms, each weighed by how much it tells); a passage (hall, corridor, foyer) is a
+region shaped like one (narrow and long, whatever stands in it), else one no room type's
+marker stands in, the narrower the likelier. A stage that names a room:
+- enters it when it starts elsewhere: its waypoint at least enter_depth_m inside the region;
+- leaves it when it starts inside it and the relation is "through" ("exit the kitchen"): its
+  waypoint leave_min_m to leave_max_m outside the region, just past a doorway;
+- stays in it otherwise ("in the bedroom, walk 2 metres"), and always in a passage one
+  stands in ("walk down the hall", "follow the corridor" go along it, not out of it).
+Map frame, metres.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from gcvln.agent.room_segments import (
+    Region,
+    RegionBandTerm,
+    Segmentation,
+    region_band,
+    segment_rooms,
+)
+from gcvln.agent.rooms import ROOM_PRIOR, is_passage, marker_weights, room_key
+from gcvln.config import AgentConfig
+from gcvln.geometry.outline import Outline
+from gcvln.graph.library import XY
+from gcvln.instruction.graph import Relation
+from gcvln.mapping.occupancy import OccupancyGrid
+from gcvln.solver.objects import ObjectCandidate
+
+_DOOR_WORDS = ("door",)
+
+
+class RoomLocator:
+    """Rooms on a map view's grid and objects; the segmentation is computed once per map
+    version. `matches(word, label)`: the label matcher."""
+
+    def __init__(self, config: AgentConfig, matches: Callable[[str, str], bool]) -> None:
+        self.config = config
+        self.matches = matches
+        self._cache: tuple[tuple[int, int], Segmentation, list[ObjectCandidate]] | None = None
+
+    def segmentation(self, grid: OccupancyGrid, objects: Sequence[ObjectCandidate]) -> Segmentation:
+        key = (grid.version, len(objects))
+        if self._cache is not None and self._cache[0] == key:
+            return self._cache[1]
+        occupied = grid.occupied
+        furniture = _outline_cells(grid, [o for o in objects if not _is_door(o.label)])
+        walls = occupied & ~furniture
+        free = grid.free | (occupied & furniture)
+        seg = segment_rooms(grid.frame, free, walls, self.config.rooms.door_max_width_m)
+        self._cache = (key, seg, list(objects))
+        return seg
+
+    def regions_named(
+        self,
+        name: str,
+        seg: Segmentation,
+        objects: Sequence[ObjectCandidate],
+        dominant_only: bool = False,
+    ) -> list[Region]:
+        """The regions that may be room `name`, best first: those whose markers say `name`
+        more than any other room type, then (unless dominant_only) the others with a marker
+        of it. A passage: the regions no marker of any room type stands in, narrowest first."""
+        table = self._scores(seg, objects)
+        if is_passage(name):
+            free = [r for r in seg.regions if not table.get(r.label)]
+            long = [r for r in seg.regions if self._passage_shaped(r) and r not in free]
+            return sorted(free, key=lambda r: (r.width_m, r.label)) + sorted(
+                long, key=lambda r: (r.width_m, r.label)
+            )
+        key = room_key(name)
+        if key is None:
+            return []
+
+        def rank(r: Region) -> tuple[bool, float, int]:
+            scores = table.get(r.label, {})
+            own = scores.get(key, 0.0)
+            best = max(scores.values(), default=0.0)
+            return (own < best - 1e-9, -own, r.label)
+
+        found = [r for r in seg.regions if table.get(r.label, {}).get(key, 0.0) > 0.0]
+        found.sort(key=rank)
+        if dominant_only:
+            found = [r for r in found if not rank(r)[0]]
+        return found
+
+    def _passage_shaped(self, r: Region) -> bool:
+        """Narrow and long: at most passage_max_width_m wide and passage_min_elongation times
+        as long as wide (its area over its width squared)."""
+        cfg = self.config.rooms
+        return r.width_m <= cfg.passage_max_width_m and (
+            r.area_m2 >= cfg.passage_min_elongation * r.width_m**2
+        )
+
+    def _scores(
+        self, seg: Segmentation, objects: Sequence[ObjectCandidate]
+    ) -> dict[int, dict[str, float]]:
+        """region -> room type -> how strongly the markers standing in it say that type (each
+        marker type counted once per region, weighed by gcvln.agent.rooms.marker_weights)."""
+        out: dict[int, dict[str, float]] = {}
+        seen: set[tuple[int, str]] = set()
+        for o in objects:
+            label = 0
+            for room_type in ROOM_PRIOR:
+                weights = marker_weights(room_type)
+                hit = [m for m in weights if self.matches(m, o.label)]
+                if not hit:
+                    continue
+                if label == 0:
+                    label = seg.label_at(o.xy, snap_m=0.8)
+                    if label == 0:
+                        break
+                best = max(hit, key=lambda m: weights[m])
+                if (label, room_type + "/" + o.label) in seen:
+                    continue
+                seen.add((label, room_type + "/" + o.label))
+                scores = out.setdefault(label, {})
+                scores[room_type] = scores.get(room_type, 0.0) + weights[best]
+        return out
+
+    def inside(
+        self, name: str, xy: XY, seg: Segmentation, objects: Sequence[ObjectCandidate]
+    ) -> bool:
+        """True when xy stands in a region that is room `name` by its markers."""
+        label = seg.label_at(xy)
+        if label == 0:
+            return False
+        if is_passage(name):
+            region = seg.region(label)
+            table = self._scores(seg, objects)
+            return region is not None and (not table.get(label) or self._passage_shaped(region))
+        return any(
+            r.label == label for r in self.regions_named(name, seg, objects, dominant_only=True)
+        )
+
+    def waypoint_term(
+        self, seg: Segmentation, room_xy: XY, origin_xy: XY, relation: Relation, name: str = ""
+    ) -> RegionBandTerm | None:
+        """Where a stage that starts at origin_xy and names the room solved at room_xy may end
+        (see the module docstring); None when room_xy is on no region."""
+        cfg = self.config.rooms
+        label = seg.label_at(room_xy)
+        if label == 0:
+            return None
+        if label != seg.label_at(origin_xy):
+            return region_band(seg, label, cfg.enter_depth_m, np.inf)
+        if relation is Relation.THROUGH and not is_passage(name):
+            return region_band(seg, label, -cfg.leave_max_m, -cfg.leave_min_m)
+        return region_band(seg, label, 0.3, np.inf)
+
+
+def _is_door(label: str) -> bool:
+    return any(w in label.lower() for w in _DOOR_WORDS)
+
+
+def _outline_cells(grid: OccupancyGrid, objects: Sequence[ObjectCandidate]) -> np.ndarray:
+    """The cells under the objects' outlines (a cell's width beyond them)."""
+    frame = grid.frame
+    out = np.zeros(frame.shape, dtype=bool)
+    pad = 1.5 * frame.cell_m
+    for o in objects:
+        outline: Outline | None = o.outline
+        if outline is None:
+            continue
+        reach = float(np.hypot(*outline.half_size_m)) + pad
+        lo = frame.to_cell(np.asarray([[outline.centre[0] - reach, outline.centre[1] - reach]]))[0]
+        hi = frame.to_cell(np.asarray([[outline.centre[0] + reach, outline.centre[1] + reach]]))[0]
+        r0, c0 = max(int(lo[0]), 0), max(int(lo[1]), 0)
+        r1, c1 = min(int(hi[0]) + 1, frame.shape[0]), min(int(hi[1]) + 1, frame.shape[1])
+        if r0 >= r1 or c0 >= c1:
+            continue
+        rows, cols = np.mgrid[r0:r1, c0:c1]
+        pts = frame.to_xy(np.stack([rows.ravel(), cols.ravel()], axis=-1))
+        near = outline.rectangle_distance(pts) <= pad
+        out[r0:r1, c0:c1] |= near.reshape(rows.shape)
+    return out

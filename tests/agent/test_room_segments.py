@@ -1,0 +1,111 @@
+"""Rooms as map regions: doorways cut them, corridors stay whole, names come from markers."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from gcvln.agent.room_locator import RoomLocator
+from gcvln.agent.room_segments import region_band, segment_rooms
+from gcvln.agent.rooms import is_passage, room_key
+from gcvln.config import AgentConfig
+from gcvln.geometry.grid import GridFrame
+from gcvln.geometry.outline import Outline
+from gcvln.instruction.factory import make_decomposer
+from gcvln.instruction.graph import Relation
+from gcvln.mapping.occupancy import OccupancyGrid
+from gcvln.solver.objects import ObjectCandidate
+
+CELL_M = 0.05
+
+
+def _walls() -> tuple[GridFrame, np.ndarray]:
+    """Two 4 x 4 m rooms side by side (x 0-4 and 4-8, y 0-4) joined by a 1 m door at
+    y 1.5-2.5, and a 1.2 m wide, 8 m long corridor along their top (y 4.1-5.3) entered from
+    the left room by a 0.9 m door at x 1-1.9. Walls 0.1 m thick."""
+    frame = GridFrame((-0.5, -0.5), CELL_M, (130, 190))
+    xs, ys = frame.cell_centres()
+    wall = np.zeros(frame.shape, dtype=bool)
+
+    def box(x0: float, x1: float, y0: float, y1: float) -> None:
+        wall[(xs >= x0) & (xs <= x1) & (ys >= y0) & (ys <= y1)] = True
+
+    box(-0.1, 8.1, -0.1, 0.0)  # bottom
+    box(-0.1, 0.0, -0.1, 5.4)  # left
+    box(8.0, 8.1, -0.1, 5.4)  # right
+    box(-0.1, 8.1, 5.3, 5.4)  # corridor top
+    box(-0.1, 1.0, 4.0, 4.1)  # rooms' top wall, door at x 1-1.9
+    box(1.9, 8.1, 4.0, 4.1)
+    box(3.95, 4.05, 0.0, 1.5)  # middle wall, door at y 1.5-2.5
+    box(3.95, 4.05, 2.5, 4.0)
+    return frame, wall
+
+
+def test_doorways_cut_rooms_and_the_corridor_stays_whole() -> None:
+    frame, wall = _walls()
+    xs, ys = frame.cell_centres()
+    inside = (xs > -0.05) & (xs < 8.05) & (ys > -0.05) & (ys < 5.35)
+    seg = segment_rooms(frame, inside & ~wall, wall)
+    left, right, corridor = (seg.label_at(p) for p in ((2.0, 2.0), (6.0, 2.0), (6.0, 4.7)))
+    assert len({left, right, corridor}) == 3 and 0 not in (left, right, corridor)
+    assert seg.label_at((1.0, 4.7)) == corridor  # the corridor is one region end to end
+    region = seg.region(corridor)
+    assert region is not None and region.width_m < 1.5
+    assert seg.region(left) is not None and seg.region(left).width_m > 3.0  # type: ignore[union-attr]
+
+
+def test_region_band_inside_and_just_outside() -> None:
+    frame, wall = _walls()
+    xs, ys = frame.cell_centres()
+    inside = (xs > -0.05) & (xs < 8.05) & (ys > -0.05) & (ys < 5.35)
+    seg = segment_rooms(frame, inside & ~wall, wall)
+    left = seg.label_at((2.0, 2.0))
+    enter = region_band(seg, left, 0.6, np.inf)
+    assert enter.evaluate([[2.0, 2.0]])[0] == 0.0
+    assert enter.evaluate([[6.0, 2.0]])[0] < -1.0
+    leave = region_band(seg, left, -2.5, -0.5)
+    pts = np.asarray([[2.0, 2.0], [5.0, 2.0], [1.45, 4.8], [7.5, 2.0]])
+    ok = leave.evaluate(pts) >= 0.0
+    assert ok.tolist() == [False, True, True, False]  # past a doorway, not far beyond
+
+
+def test_markers_name_regions_and_a_passage_is_the_corridor() -> None:
+    frame, wall = _walls()
+    xs, ys = frame.cell_centres()
+    grid = OccupancyGrid.from_masks(frame, wall)
+    objects = [
+        ObjectCandidate((1.0, 0.8), "bed", outline=Outline((1.0, 0.8), (0.9, 0.6))),
+        ObjectCandidate((6.5, 0.5), "toilet", outline=Outline((6.5, 0.5), (0.3, 0.3))),
+        ObjectCandidate((7.5, 3.5), "sink", outline=Outline((7.5, 3.5), (0.3, 0.25))),
+    ]
+    locator = RoomLocator(AgentConfig(), lambda a, b: a == b)
+    seg = locator.segmentation(grid, objects)
+    bedroom = locator.regions_named("master bedroom", seg, objects)
+    bathroom = locator.regions_named("the restroom", seg, objects)
+    hall = locator.regions_named("hallway", seg, objects)
+    assert [r.label for r in bedroom] == [seg.label_at((2.0, 2.0))]
+    assert [r.label for r in bathroom] == [seg.label_at((6.0, 2.0))]
+    assert hall and hall[0].label == seg.label_at((6.0, 4.7))
+    assert locator.inside("bedroom", (2.0, 2.0), seg, objects)
+    assert not locator.inside("bathroom", (2.0, 2.0), seg, objects)
+    start, door_side = (2.0, 2.0), (2.0, 2.0)
+    leave = locator.waypoint_term(seg, door_side, start, Relation.THROUGH, "bedroom")
+    stay = locator.waypoint_term(seg, door_side, start, Relation.NEAR, "bedroom")
+    along = locator.waypoint_term(seg, (6.0, 4.7), (1.5, 4.7), Relation.THROUGH, "corridor")
+    assert leave is not None and leave.hi_m < 0.0  # out of the room it starts in
+    assert stay is not None and stay.lo_m > 0.0
+    assert along is not None and along.lo_m > 0.0  # along a corridor, not out of it
+
+
+def test_room_names_and_instruction_phrasing() -> None:
+    assert room_key("the sitting room") == "living room"
+    assert room_key("open-plan living area") == "living room"
+    assert room_key("study") == "office"
+    assert room_key("dining room") == "dining room"
+    assert is_passage("entrance hall") and is_passage("foyer") and not is_passage("kitchen")
+    graph = make_decomposer("rules").decompose(
+        "Head into the sitting room, then turn a little to the right and stop by the lamp."
+    )
+    names = [n.name for s in graph.stages for n in s.nodes]
+    assert "little" not in names and graph.stages[1].turn_deg is not None
+    graph = make_decomposer("rules").decompose("Leave the bedroom into the open-plan area.")
+    assert all(n.room for n in graph.stages[0].nodes)
