@@ -70,7 +70,6 @@ def test_region_band_inside_and_just_outside() -> None:
 
 def test_markers_name_regions_and_a_passage_is_the_corridor() -> None:
     frame, wall = _walls()
-    xs, ys = frame.cell_centres()
     grid = OccupancyGrid.from_masks(frame, wall)
     objects = [
         ObjectCandidate((1.0, 0.8), "bed", outline=Outline((1.0, 0.8), (0.9, 0.6))),
