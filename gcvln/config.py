@@ -130,6 +130,10 @@ class TreeConfig:
 
     max_expansions: int = 40
     exploration_branches: int = 2
+    # Frontiers are sought within r_max of where the robot stands (after exploring: ahead of
+    # it), not of the stage's start, so a landmark 10 m down a corridor is explored toward
+    # (False: within r_max of the stage's start).
+    explore_from_robot: bool = True
     # A waypoint found out of reach on the way (the map now shows a wall where it knew nothing)
     # is solved again once on the updated map before the tree backtracks to its siblings,
     # which were solved on the same stale map (False: backtrack at once).
@@ -213,7 +217,7 @@ class RoomsConfig:
     # kitchen" ends at least enter_depth_m inside its region, "leave the kitchen" (through the
     # room the stage starts in) between leave_min_m and leave_max_m outside it, and "in the
     # kitchen, walk 2 m" stays inside it (False: marker centres and boxes, margin_m above).
-    segments: bool = False
+    segments: bool = True
     door_max_width_m: float = 1.3
     enter_depth_m: float = 0.6
     leave_min_m: float = 0.5
@@ -222,6 +226,10 @@ class RoomsConfig:
     # region the objects stand in (at least object_room_depth_m inside it), not in a doorway
     # or behind it.
     same_room_as_object: bool = True
+    # With segments, halls, corridors and foyers are located by their shape too ("walk out
+    # into the hall"); off, a passage is relaxed to type 4 as a room without markers (on
+    # changes the library's corridor run on the agent's map, a cause not yet found).
+    locate_passages: bool = False
     # A hall or corridor is a region at most this wide (twice its largest clearance) and this
     # many times as long as wide.
     passage_max_width_m: float = 2.6

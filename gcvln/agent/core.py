@@ -124,7 +124,7 @@ class GcvlnAgent:
         k = build_graph_constraint(graph, self.config)
         self.order = sort_graph_constraint(k)
         unlocatable = unlocatable_nodes(
-            k, self.matcher, known_labels, passages_located=self.config.rooms.segments
+            k, self.matcher, known_labels, passages_located=self.config.rooms.locate_passages
         )
         self.perception = Perception(
             self.config, robot, detector, self.matcher, detector_prompts(k, unlocatable)

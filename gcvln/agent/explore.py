@@ -37,6 +37,9 @@ class ReachableDomain:
 
     frame: GridFrame
     mask: BoolArray
+    # The cells connected to the robot's through cells outside the footprint inflation (no
+    # clearance, no travel bound): where the robot's centre can go at all. None: the mask.
+    connected: BoolArray | None = None
 
     def __call__(self, points: FloatArray) -> npt.NDArray[np.bool_]:
         p = np.asarray(points, dtype=float).reshape(-1, 2)
@@ -70,7 +73,7 @@ def reachable_domain(
     mask = component & ~grid.inflated(radius_m + clearance_m)
     if max_travel_m is not None and max_travel_m > 0.0:
         mask &= travel_within(grid.frame, component, robot_xy, max_travel_m)
-    return ReachableDomain(grid.frame, mask)
+    return ReachableDomain(grid.frame, mask, component)
 
 
 def travel_within(
@@ -122,8 +125,11 @@ def frontier_points(
     avoid_radius_m: float = 1.5,
     limit: int = 4,
     travel_heading_rad: float | None = None,
+    snap_m: float = 1.0,
+    range_from_xy: tuple[float, float] | None = None,
 ) -> list[Frontier]:
-    """Frontier cluster points within r_max_m of origin_xy, best first.
+    """Frontier cluster points within r_max_m of origin_xy (of range_from_xy when given: where
+    the robot stands after exploring, so a long stage explores on), best first.
 
     Score: the cluster's size (log) plus twice the cosine between the stage's direction and the
     direction from the origin (no direction: the cosine with `travel_heading_rad`, the
@@ -133,7 +139,12 @@ def frontier_points(
     """
     if domain.mask.size == 0:
         return []
-    free = grid.free & domain.mask
+    # The frontier's edge is taken where the robot's centre can go (the footprint's inflation
+    # only): with the domain's clearance on top, a 1.2 m corridor's far edge is a few cells
+    # across, under min_cluster_cells, and a corridor would have no frontier at all. Each
+    # point is then moved to the nearest domain cell, where P1 and the planner can use it.
+    region = domain.mask if domain.connected is None else domain.connected
+    free = grid.free & region
     unknown = grid.unknown
     near_unknown = ndimage.binary_dilation(unknown, structure=_EIGHT)
     edge = free & near_unknown
@@ -156,8 +167,15 @@ def frontier_points(
         # The member cell nearest the centroid: a curved frontier's centroid may lie off it.
         i = int(np.argmin(np.hypot(pts[:, 0] - centre[0], pts[:, 1] - centre[1])))
         px, py = float(pts[i, 0]), float(pts[i, 1])
+        if domain.connected is not None and not domain(np.asarray([[px, py]]))[0]:
+            snapped = nearest_cell(domain.mask, frame, (px, py), snap_m)
+            if snapped is None:
+                continue
+            sx, sy = frame.to_xy(np.asarray(snapped))
+            px, py = float(sx), float(sy)
         dist = math.hypot(px - ox, py - oy)
-        if dist > r_max_m or dist < min_distance_m:
+        rx, ry = range_from_xy if range_from_xy is not None else origin_xy
+        if math.hypot(px - rx, py - ry) > r_max_m or dist < min_distance_m:
             continue
         if any(math.hypot(px - a[0], py - a[1]) < avoid_radius_m for a in avoid_xy):
             continue

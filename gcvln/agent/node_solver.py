@@ -44,7 +44,7 @@ from gcvln.agent.explore import (
 )
 from gcvln.agent.map_view import MapView
 from gcvln.agent.room_locator import RoomLocator
-from gcvln.agent.room_segments import Segmentation, region_band
+from gcvln.agent.room_segments import RegionBandTerm, Segmentation, region_band
 from gcvln.agent.rooms import is_passage, room_key, room_markers
 from gcvln.config import AgentConfig
 from gcvln.errors import GcvlnError
@@ -211,6 +211,16 @@ class NodeSolver:
             constraints, origin, level, level == levels - 1, robot_xy,
             self.landmarks(constraints, coords),
         )  # fmt: skip
+        if not sols and self.config.rooms.segments:
+            # No place meets the rooms' regions (an open plan one cannot leave, a room cut
+            # where the map is unsure): the stage as the rooms' markers alone place it.
+            plain = self.bind_waypoint(name, coords, tree.path_outlines(), rooms=False)
+            if any(isinstance(t, RegionBandTerm) for c in constraints for t in c.terms):
+                constraints = plain
+                sols = self.p1(
+                    constraints, origin, level, level == levels - 1, robot_xy,
+                    self.landmarks(constraints, coords),
+                )  # fmt: skip
         return NodeSolve(name, Outcome.SOLVED, constraints, tuple(sols), (), origin, robot_xy)
 
     def _object(
@@ -233,9 +243,16 @@ class NodeSolver:
         candidates: list[ObjectCandidate] = []
         if ref.room and self.config.rooms.segments:
             sols_xy = self._rooms(ref.name, constraints, origin)
-            if sols_xy is None:  # the stage starts in the room: it is where the robot is
-                here = self._start_region_xy(origin)
-                return NodeSolve(name, Outcome.SOLVED, constraints, (here,), (), origin, robot_xy)
+            if sols_xy is None and is_passage(ref.name):
+                # "Down the hall" from inside it: as a room without markers always was.
+                self.relax(name, f"the stage starts in the {ref.name}: type 4{BY_DESIGN}")
+                return NodeSolve(name, Outcome.RELAXED, (), (origin,), (), origin, robot_xy)
+            if sols_xy is None:
+                # The stage starts in the room: it stands at the stage's start (as a relaxed
+                # node does), whose region the waypoint's terms then refer to.
+                return NodeSolve(
+                    name, Outcome.SOLVED, constraints, (origin,), (), origin, robot_xy
+                )
             if not sols_xy and is_passage(ref.name):
                 # No other region looks like the hall: it is the space the robot is in.
                 self.relax(name, f"no other region is the {ref.name}: type 4{BY_DESIGN}")
@@ -247,6 +264,11 @@ class NodeSolver:
                 frontiers = self.frontiers(
                     node.stage, level, coords, origin, robot_xy, explored_xy, found=bool(sols_xy)
                 )
+                if not sols_xy and not frontiers:
+                    # Explored and still not seen: as a room without markers always was, the
+                    # stage's other nodes and the next stage's objects lead on.
+                    self.relax(name, f"the {ref.name} was not located: type 4{BY_DESIGN}")
+                    return NodeSolve(name, Outcome.RELAXED, (), (origin,), (), origin, robot_xy)
                 return NodeSolve(
                     name, Outcome.SOLVED, constraints, tuple(sols_xy), tuple(frontiers), origin,
                     robot_xy,
@@ -284,7 +306,9 @@ class NodeSolver:
         )
 
     def _segmentation(self) -> Segmentation:
-        return self.rooms.segmentation(self.view.grid, self.view.object_candidates())
+        return self.rooms.segmentation(
+            self.view.grid, self.view.object_candidates(), self.view.fully_known
+        )
 
     def _rooms(
         self, room: str, constraints: tuple[BoundConstraint, ...], origin_xy: XY
@@ -311,39 +335,55 @@ class NodeSolver:
             points = [p for p, _ in ranked]
         return points[: self.config.solver.max_solutions]
 
-    def _start_region_xy(self, origin_xy: XY) -> XY:
-        """The interior point of the region the stage starts in (the start itself if none)."""
-        seg = self._segmentation()
-        region = seg.region(seg.label_at(origin_xy))
-        return origin_xy if region is None else region.interior_xy
-
     def _room_terms(
         self, name: str, constraints: tuple[BoundConstraint, ...], coords: Mapping[str, XY]
     ) -> tuple[BoundConstraint, ...]:
         """Each constraint from a room node on waypoint `name` becomes its region term
-        (gcvln.agent.room_locator: enter, leave or stay)."""
+        (gcvln.agent.room_locator: enter, leave or stay). A stage that enters a room ends
+        there: a room it only passes along ("to the end of the corridor and into the lounge")
+        bounds nothing."""
         stage = self.k.node(name).stage
         origin = coords[waypoint_name(stage - 1)]
         seg: Segmentation | None = None
-        out: list[BoundConstraint] = []
-        placed = False
+        placed: list[tuple[BoundConstraint, RegionBandTerm | None, str]] = []
         for c in constraints:
             room = next((p for p in c.spec.parents if self._is_room(p) and p in coords), None)
             if room is None and self.config.rooms.same_room_as_object:
                 seg = seg or self._segmentation()
-                out.append(self._in_objects_room(c, coords, seg))
+                placed.append((self._in_objects_room(c, coords, seg), None, "keep"))
                 continue
             if room is None or room in self.relaxed or room in self._by_markers:
-                out.append(c)
+                placed.append((c, None, "keep"))
                 continue
             seg = seg or self._segmentation()
             ref = self.k.node(room).ref
             assert ref is not None
-            term = self.rooms.waypoint_term(seg, coords[room], origin, ref.relation, ref.name)
-            out.append(c if term is None else BoundConstraint(c.spec, (term,)))
-            placed = placed or term is not None
+            term, how = self.rooms.waypoint_term(
+                seg, coords[room], origin, ref.relation, ref.name
+            )
+            if how == "along":
+                placed.append((BoundConstraint(c.spec.with_type(ConstraintType.ANY), ()), None,
+                               "along"))  # fmt: skip
+                continue
+            placed.append((c, term, how if term is not None else "keep"))
+        entering = any(how == "enter" for _, _, how in placed)
+        out: list[BoundConstraint] = []
+        for c, term, how in placed:
+            if how == "keep" or term is None:
+                out.append(c)
+            elif how == "stay":
+                out.append(BoundConstraint(c.spec.with_type(ConstraintType.ANY), ()))
+                if not entering:
+                    # As a room the stage starts in always was: relaxed, the waypoint kept
+                    # inside it by a waypoint-edge bound, so the stage's direction still leads.
+                    stay = Constraint(ConstraintType.ANY, name, (waypoint_name(stage - 1),),
+                                      stage, EdgeRole.WAYPOINT)  # fmt: skip
+                    out.append(BoundConstraint(stay, (term,)))
+            else:
+                out.append(BoundConstraint(c.spec, (term,)))
         spec = self.k.graph.stages[stage - 1]
-        if placed and spec.direction is Direction.FRONT and spec.turn_deg is None:
+        moved = any(how in ("enter", "leave") for _, _, how in placed)
+        if moved and spec.direction is Direction.FRONT and spec.turn_deg is None:
             # "Leave the bedroom", "head into the kitchen": the room's doorway sets the way,
             # whatever the robot faces; a stated left, right or back still holds.
             prev = waypoint_name(stage - 1)
@@ -381,14 +421,18 @@ class NodeSolver:
 
     # -- the parts, for the agent's re-solves ---------------------------------------------------
     def bind_waypoint(
-        self, name: str, coords: Mapping[str, XY], outlines: Mapping[str, Outline]
+        self,
+        name: str,
+        coords: Mapping[str, XY],
+        outlines: Mapping[str, Outline],
+        rooms: bool = True,
     ) -> tuple[BoundConstraint, ...]:
         """K's constraints on waypoint `name`, with line of sight to the objects that place it
         (config.solver.object_line_of_sight) and the room bound of a stage that starts inside the
         room it names (config.rooms.inside_bounds)."""
         stage = self.k.node(name).stage
         constraints = self.k.bind(name, coords, self.start_yaw_rad, outlines)
-        if self.config.rooms.segments:
+        if rooms and self.config.rooms.segments:
             constraints = self._room_terms(name, constraints, coords)
         if self.config.solver.object_line_of_sight:
             constraints = add_line_of_sight(
@@ -479,6 +523,7 @@ class NodeSolver:
             self.view.grid, self.domain(robot_xy, origin_xy), origin_xy, cfg.solver.r_max_m,
             self.k.stage_direction_rad(stage, coords, yaw), list(explored_xy),
             limit=cfg.tree.exploration_branches,
+            range_from_xy=robot_xy if cfg.tree.explore_from_robot else None,
             travel_heading_rad=self.k.reference_heading_rad(stage, coords, yaw),
         )  # fmt: skip
         return [f.xy for f in found_points]

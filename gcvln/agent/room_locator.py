@@ -9,8 +9,9 @@ marker stands in, the narrower the likelier. A stage that names a room:
 - enters it when it starts elsewhere: its waypoint at least enter_depth_m inside the region;
 - leaves it when it starts inside it and the relation is "through" ("exit the kitchen"): its
   waypoint leave_min_m to leave_max_m outside the region, just past a doorway;
-- stays in it otherwise ("in the bedroom, walk 2 metres"), and always in a passage one
-  stands in ("walk down the hall", "follow the corridor" go along it, not out of it).
+- stays in it otherwise ("in the bedroom, walk 2 metres");
+- goes along a passage one stands in ("walk down the hall", "follow the corridor"): no
+  bound at all, the stage's direction leads, as for a room without markers.
 Map frame, metres.
 """
 
@@ -45,17 +46,23 @@ class RoomLocator:
     def __init__(self, config: AgentConfig, matches: Callable[[str, str], bool]) -> None:
         self.config = config
         self.matches = matches
-        self._cache: tuple[tuple[int, int], Segmentation, list[ObjectCandidate]] | None = None
+        self._cache: tuple[tuple[int, int, bool], Segmentation, list[ObjectCandidate]] | None = None
 
-    def segmentation(self, grid: OccupancyGrid, objects: Sequence[ObjectCandidate]) -> Segmentation:
-        key = (grid.version, len(objects))
+    def segmentation(
+        self, grid: OccupancyGrid, objects: Sequence[ObjectCandidate], known: bool = False
+    ) -> Segmentation:
+        """The map's regions. known: a fully known map, whose free space runs round the
+        building to the map's edge (regions touching the edge are that outside, not rooms)."""
+        key = (grid.version, len(objects), known)
         if self._cache is not None and self._cache[0] == key:
             return self._cache[1]
         occupied = grid.occupied
         furniture = _outline_cells(grid, [o for o in objects if not _is_door(o.label)])
         walls = occupied & ~furniture
         free = grid.free | (occupied & furniture)
-        seg = segment_rooms(grid.frame, free, walls, self.config.rooms.door_max_width_m)
+        seg = segment_rooms(
+            grid.frame, free, walls, self.config.rooms.door_max_width_m, drop_edge=known
+        )
         self._cache = (key, seg, list(objects))
         return seg
 
@@ -143,18 +150,21 @@ class RoomLocator:
 
     def waypoint_term(
         self, seg: Segmentation, room_xy: XY, origin_xy: XY, relation: Relation, name: str = ""
-    ) -> RegionBandTerm | None:
-        """Where a stage that starts at origin_xy and names the room solved at room_xy may end
-        (see the module docstring); None when room_xy is on no region."""
+    ) -> tuple[RegionBandTerm | None, str]:
+        """Where a stage that starts at origin_xy and names the room solved at room_xy may end,
+        and how: "enter", "leave", "stay" or "along" (a passage one stands in: no term, the
+        stage's direction leads); no term either when room_xy is on no region."""
         cfg = self.config.rooms
         label = seg.label_at(room_xy)
         if label == 0:
-            return None
+            return None, "stay"
         if label != seg.label_at(origin_xy):
-            return region_band(seg, label, cfg.enter_depth_m, np.inf)
-        if relation is Relation.THROUGH and not is_passage(name):
-            return region_band(seg, label, -cfg.leave_max_m, -cfg.leave_min_m)
-        return region_band(seg, label, 0.3, np.inf)
+            return region_band(seg, label, cfg.enter_depth_m, np.inf), "enter"
+        if is_passage(name):
+            return None, "along"  # "down the hall": the stage's direction leads, no bound
+        if relation is Relation.THROUGH:
+            return region_band(seg, label, -cfg.leave_max_m, -cfg.leave_min_m), "leave"
+        return region_band(seg, label, 0.3, np.inf), "stay"
 
 
 def _is_door(label: str) -> bool:

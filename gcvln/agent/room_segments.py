@@ -108,9 +108,11 @@ def segment_rooms(
     door_max_width_m: float = 1.3,
     wall_max_thickness_m: float = 0.4,
     min_area_m2: float = 1.0,
+    drop_edge: bool = True,
 ) -> Segmentation:
     """Regions of `free` (known free cells) cut at the doorways of `obstacles` (walls; leave
-    out furniture one knows of); see the module docstring."""
+    out furniture one knows of); see the module docstring. drop_edge: a region that touches
+    the map's edge is left out (on a known map, the outside of the building)."""
     cell = frame.cell_m
     empty = Segmentation(frame, np.zeros(free.shape, dtype=np.int32), ())
     if free.size == 0 or not free.any():
@@ -129,7 +131,7 @@ def segment_rooms(
         if window is None or areas[old] < min_area_m2:
             continue
         rows_w, cols_w = window
-        if (
+        if drop_edge and (
             rows_w.start == 0
             or cols_w.start == 0
             or rows_w.stop == rooms.shape[0]

@@ -90,9 +90,11 @@ def test_markers_name_regions_and_a_passage_is_the_corridor() -> None:
     leave = locator.waypoint_term(seg, door_side, start, Relation.THROUGH, "bedroom")
     stay = locator.waypoint_term(seg, door_side, start, Relation.NEAR, "bedroom")
     along = locator.waypoint_term(seg, (6.0, 4.7), (1.5, 4.7), Relation.THROUGH, "corridor")
-    assert leave is not None and leave.hi_m < 0.0  # out of the room it starts in
-    assert stay is not None and stay.lo_m > 0.0
-    assert along is not None and along.lo_m > 0.0  # along a corridor, not out of it
+    assert leave[1] == "leave" and leave[0] is not None and leave[0].hi_m < 0.0
+    assert stay[1] == "stay" and stay[0] is not None and stay[0].lo_m > 0.0
+    assert along == (None, "along")  # along a corridor, not out of it, and no bound
+    enter = locator.waypoint_term(seg, (6.0, 2.0), start, Relation.THROUGH, "bathroom")
+    assert enter[1] == "enter" and enter[0] is not None and enter[0].lo_m > 0.0
 
 
 def test_room_names_and_instruction_phrasing() -> None:

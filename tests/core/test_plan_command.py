@@ -102,13 +102,7 @@ def test_a_node_nothing_looks_like_is_relaxed_not_fatal(
     assert status in (0, 1)
 
 
-@pytest.mark.skipif(not HALL.exists(), reason="scenario library not present")
-def test_a_door_beyond_r_max_is_explored_toward_but_not_passed_from_the_start(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    """The door (x = 12) is 11 m from the start, beyond r_max: the tree explores ahead and finds
-    it, but "through the door" places w1 within r_max of its stage's start (the agent's rule,
-    which the plan shares), so there is no w1 and the search ends exhausted."""
+def _door_beyond_r_max(tmp_path: Path) -> Path:
     graph = tmp_path / "g.json"
     graph.write_text(
         json.dumps(
@@ -120,11 +114,39 @@ def test_a_door_beyond_r_max_is_explored_toward_but_not_passed_from_the_start(
             }
         )
     )
+    return graph
+
+
+@pytest.mark.skipif(not HALL.exists(), reason="scenario library not present")
+def test_a_door_beyond_r_max_is_explored_toward_and_passed_by_a_stretched_stage(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The door (x = 12) is 11 m from the start, beyond r_max: the tree explores ahead and finds
+    it; P1 has no solution within r_max of the stage's start, so it is solved again with r_max
+    reaching the door (solver.stretch_to_landmarks) and w1 lies beyond it."""
+    graph = _door_beyond_r_max(tmp_path)
     status, data = _plan(capsys, str(HALL), "--graph", str(graph), "--out", str(tmp_path))
     kinds = [e["kind"] for e in data["tree"]["events"]]
     assert "explore" in kinds and kinds.index("explore") < kinds.index("advance")
     doors = [n for n in data["tree"]["nodes"] if n["node"] == "o1.1" and n["kind"] == "solution"]
     assert doors and all(n["xy"] == [12.0, 2.0] for n in doors)
+    w1 = [n for n in data["tree"]["nodes"] if n["node"] == "w1"]
+    assert w1 and all(n["xy"][0] > 12.0 for n in w1)
+    assert data["tree"]["result"]["reason"] == "reached_goal"
+    assert status in (0, 1)  # w1 reached; whether it is the scenario's goal is not asked here
+
+
+@pytest.mark.skipif(not HALL.exists(), reason="scenario library not present")
+def test_without_stretching_a_door_beyond_r_max_is_not_passed_from_the_start(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The paper's fixed r_max: "through the door" places w1 within r_max of its stage's
+    start, so there is no w1 and the search ends exhausted."""
+    graph = _door_beyond_r_max(tmp_path)
+    status, data = _plan(
+        capsys, str(HALL), "--graph", str(graph), "--out", str(tmp_path),
+        "--set", "agent.params.solver.stretch_to_landmarks=false",
+    )  # fmt: skip
     assert not [n for n in data["tree"]["nodes"] if n["node"] == "w1"]
     assert data["tree"]["result"]["reason"] == "exhausted"
     assert status == 1
@@ -182,8 +204,9 @@ def test_plan_takes_set_overrides(tmp_path: Path, capsys: pytest.CaptureFixture[
 def test_a_room_without_a_prior_is_relaxed_quietly_and_said_once(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], caplog: pytest.LogCaptureFixture
 ) -> None:
-    """'down the hall': hall has no marker objects by design, so it is relaxed at INFO (nothing
-    for a user to change), and the plan's summary says it once, with the same reason."""
+    """'down the hall': a hall has no marker objects, and this one (4 m wide, with a chair in
+    it) is no other region either, so it is the space the robot is in: relaxed at INFO by
+    design (nothing for a user to change), and the plan's summary says it once."""
     import logging
 
     with caplog.at_level(logging.INFO, logger="gcvln"):
@@ -191,5 +214,6 @@ def test_a_room_without_a_prior_is_relaxed_quietly_and_said_once(
     out = capsys.readouterr().out
     relaxed = [r for r in caplog.records if "relaxed" in r.getMessage()]
     assert relaxed and all(r.levelno == logging.INFO for r in relaxed)
-    assert out.count("room 'hall' has no object prior") == 1
-    assert "relaxed     o1.1: room 'hall' has no object prior: type 4 (by design)" in out
+    lines = [line for line in out.splitlines() if "o1.1:" in line and "relaxed" in line]
+    assert len(lines) == 1 and lines[0].endswith("type 4 (by design)")
+    assert out.count("no other region is the hall") == 1

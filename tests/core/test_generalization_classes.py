@@ -1,0 +1,78 @@
+"""One small building per failure class of unseen scenarios, solved on its known map.
+
+Each instruction failed on `testbench plan` before the rule that fixes it (a room left through
+its door, a door 12 m down a corridor) and is reached now; the rule's config switch brings the
+old outcome back.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from testbench.cli import main
+
+HEADER = "format: testbench/v1\nseed: 5\n"
+ROBOT = "robot:\n  model: hexmove_trigger_a\n  start: {{at: {at}, yaw: {yaw}}}\n"
+TAIL = "limits:\n  time_s: 300\nagent:\n  kind: gcvln\nexpect:\n  success: true\n"
+
+LEAVE = """name: leave_bedroom
+world:
+  rooms:
+    - {name: bedroom, min: [0, 0], max: [5, 5]}
+    - {name: hall, min: [5, 0], max: [8, 5]}
+  doors:
+    - {at: [5, 1.0], width: 1.0}
+  objects:
+    - {class: bed, at: [1.2, 3.8], yaw: 0}
+    - {class: plant, at: [2.0, 0.4]}
+    - {class: plant, at: [7.6, 2.6]}
+instruction: Leave the bedroom and stop next to the plant.
+goal: {at: [6.9, 2.3], radius: 1.0}
+"""
+
+CORRIDOR = """name: long_corridor
+world:
+  rooms:
+    - {name: corridor, min: [0, 0], max: [14, 1.6]}
+    - {name: lounge, min: [14, 0], max: [19, 5]}
+  doors:
+    - {at: [14, 0.8], width: 1.0}
+  objects:
+    - {class: plant, at: [0.3, 1.3]}
+    - {class: sofa, at: [17.5, 4.4], yaw: 180}
+instruction: Follow the corridor to the door at its end, go through it and stop next to the sofa.
+goal: {at: [17.5, 3.4], radius: 1.0}
+"""
+
+
+def _write(tmp_path: Path, body: str, at: str, yaw: int) -> Path:
+    path = tmp_path / "scenario.yaml"
+    path.write_text(HEADER + body + ROBOT.format(at=at, yaw=yaw) + TAIL)
+    return path
+
+
+def _plan(capsys: pytest.CaptureFixture[str], path: Path, *extra: str) -> dict:
+    main(["plan", str(path), "--json", "--out", str(path.parent / "plan"), *extra])
+    return json.loads(capsys.readouterr().out)
+
+
+def test_a_room_is_left_through_its_door(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The plant in the hall, not the one inside the bedroom the robot is told to leave."""
+    path = _write(tmp_path, LEAVE, "[2.5, 2.5]", 0)
+    assert _plan(capsys, path)["success"]
+    assert not _plan(capsys, path, "--set", "agent.params.rooms.segments=false")["success"]
+
+
+def test_a_door_at_the_end_of_a_12_m_corridor_is_passed(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The door is 13 m from the start, beyond r_max: the stage is stretched to reach it."""
+    path = _write(tmp_path, CORRIDOR, "[1, 0.8]", 0)
+    assert _plan(capsys, path)["success"]
+    off = "agent.params.solver.stretch_to_landmarks=false"
+    assert not _plan(capsys, path, "--set", off)["success"]
