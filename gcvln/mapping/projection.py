@@ -94,10 +94,15 @@ class PointImage:
         keep = self.valid[r0:r1, c0:c1]
         if mask is not None:
             keep = keep & mask[r0 * rs : r1 * rs : rs, c0 * cs : c1 * cs : cs]
-        rows, cols = np.nonzero(keep)
+        # Row-major order, as np.nonzero gives it; one flat gather per coordinate is several
+        # times faster than three (rows, cols) fancy-index gathers.
+        rows, cols = np.divmod(np.flatnonzero(keep), keep.shape[1])
         rows += r0
         cols += c0
-        xyz = np.stack([self.x[rows, cols], self.y[rows, cols], self.z[rows, cols]], axis=-1)
+        flat = rows * w + cols
+        xyz = np.empty((flat.shape[0], 3), dtype=np.result_type(self.x, self.y, self.z))
+        for k, coord in enumerate((self.x, self.y, self.z)):
+            xyz[:, k] = coord.reshape(-1)[flat]
         pixel_index = (rows.astype(np.int64) * rs) * self.width + cols * cs
         return PointCloud(xyz, pixel_index)
 
