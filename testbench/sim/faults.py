@@ -131,6 +131,8 @@ class FaultSchedule:
         """Params of every fault of `fault_type` active at simulated time t_s (file order)."""
         if fault_type not in FAULT_TYPES:
             raise ValueError(f"unknown fault type {fault_type!r}")
+        if not self.faults:  # most runs: asked several times a physics step
+            return []
         return [f.params for f in self.faults if f.type == fault_type and f.active_at(t_s)]
 
     def any_active(self, fault_type: str, t_s: float) -> bool:

@@ -13,6 +13,7 @@ import collections
 import logging
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import pybullet as p
 
@@ -110,6 +111,9 @@ class SimBase:
         self._twist = Twist()
         self._stamp_s = 0.0
         self._pose = start
+        # the base's (position, linear and angular velocity, yaw) as after_step read them, for
+        # the next before_step: only this class moves the body, and not in between
+        self._measured: tuple[Any, Any, Any, float] | None = None
         self._contact_bodies: frozenset[int] = frozenset()
         self._last_contact_s = -math.inf
         self._collisions = 0
@@ -146,9 +150,13 @@ class SimBase:
         while self._cmd_queue and self._cmd_queue[0][0] <= now_s + 1e-12:
             self._command = self._cmd_queue.popleft()[1]
         cid = self._cid
-        pos, orn = p.getBasePositionAndOrientation(self.body, physicsClientId=cid)
-        lin, ang = p.getBaseVelocity(self.body, physicsClientId=cid)
-        yaw = quaternion_yaw(orn)
+        if self._measured is None:
+            pos, orn = p.getBasePositionAndOrientation(self.body, physicsClientId=cid)
+            lin, ang = p.getBaseVelocity(self.body, physicsClientId=cid)
+            yaw = quaternion_yaw(orn)
+        else:  # nothing moved the base since after_step read it
+            pos, lin, ang, yaw = self._measured
+        self._measured = None
         c, s = math.cos(yaw), math.sin(yaw)
         cmd = self._command
         target_x = c * cmd.vx - s * cmd.vy
@@ -183,6 +191,7 @@ class SimBase:
         pos, orn = p.getBasePositionAndOrientation(self.body, physicsClientId=cid)
         lin, ang = p.getBaseVelocity(self.body, physicsClientId=cid)
         yaw = quaternion_yaw(orn)
+        self._measured = (pos, lin, ang, yaw)
         c, s = math.cos(yaw), math.sin(yaw)
         twist = Twist(c * lin[0] + s * lin[1], -s * lin[0] + c * lin[1], ang[2])
         self._twist = twist
