@@ -1,4 +1,4 @@
-"""Throughput: episodes per core-hour, and the lean rendering it measures changes no result."""
+"""Throughput: episodes per core-hour, the lean rendering and the baseline code it compares with."""
 
 from __future__ import annotations
 
@@ -6,7 +6,13 @@ from typing import Any
 
 import pytest
 
-from testbench.bench.figures_throughput import compare, episodes_per_core_hour
+from testbench.bench.figures_throughput import (
+    BASELINE_REF,
+    BaselineWorker,
+    baseline_code,
+    compare,
+    episodes_per_core_hour,
+)
 from testbench.runner.episode.run import RunConfig, run_episode
 from testbench.scenario import load_scenario
 from tests.conftest import SCENARIOS_DIR
@@ -53,3 +59,23 @@ def test_lean_rendering_gives_the_same_results_with_less_cpu() -> None:
     assert 0.0 < figures["cpu_s"] < figures["cpu_s_full_render"]
     gcvln = compare([HALL], [SHORT])
     assert gcvln["equal"] is True
+
+
+def test_a_missing_baseline_ref_is_a_clear_error() -> None:
+    with pytest.raises(RuntimeError, match="no-such-ref"), baseline_code("no-such-ref"):
+        pass
+
+
+def test_the_baseline_code_runs_in_its_own_process_and_agrees() -> None:
+    try:
+        with baseline_code(BASELINE_REF) as code:
+            assert (code / "testbench" / "bench").is_dir()
+            worker = BaselineWorker(code)
+            try:
+                figures = compare([HALL], [SHORT, "agent.kind=reference"], baseline=worker)
+            finally:
+                worker.close()
+    except RuntimeError as exc:  # not a git checkout (an installed copy): nothing to compare
+        pytest.skip(str(exc))
+    assert figures["equal"] is True
+    assert figures["cpu_s_baseline"] > 0.0
