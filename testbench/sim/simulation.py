@@ -31,7 +31,7 @@ from testbench.sim.faults import FaultSchedule
 from testbench.sim.pose_history import PoseHistory
 from testbench.sim.pose_sensor import SimPoseSensor
 from testbench.sim.robot import BaseMeasurement, SimBase
-from testbench.sim.world import BuiltWorld, InstanceInfo, build_world
+from testbench.sim.world import BuiltWorld, InstanceInfo, build_world, draw_floor_last
 from testbench.world.layout import Layout
 
 log = logging.getLogger(__name__)
@@ -134,6 +134,7 @@ class Simulation(ClosesOnExit):
             cid, robot, start, self.dt_s, self.faults, floor_body=self.world.floor_body
         )
         self.base.obstacle_bodies = self.world.obstacle_bodies
+        self.floor_picture_body = draw_floor_last(self.world)  # after every other body
         self.pose_sensor = SimPoseSensor(robot.sensors.pose, self.sensors.pose, start, self.faults)
         self.camera = SimCamera(
             cid,

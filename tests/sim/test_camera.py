@@ -150,3 +150,26 @@ def test_camera_can_be_disabled_for_blind_agents() -> None:
         s.run_for(1.0)
         assert s.read_camera() is None and s.camera.frames_rendered == 0
         assert s.render() is not None and s.camera.frames_rendered == 1
+
+
+def test_the_floor_drawn_last_gives_the_same_pictures() -> None:
+    import pybullet as p
+
+    from .helpers import hall_layout
+
+    views = [Pose2D(1.0, 2.0, 0.0), Pose2D(10.5, 2.2, 0.3), Pose2D(15.0, 4.0, 1.8)]
+    with sim(hall_layout(), views[0]) as s:
+        floor, picture, cid = s.world.floor_body, s.floor_picture_body, s.client_id
+        assert p.getVisualShapeData(floor, physicsClientId=cid)[0][7][3] == 0.0
+        assert p.getCollisionShapeData(picture, -1, physicsClientId=cid) == ()
+        rgb = list(p.getVisualShapeData(picture, physicsClientId=cid)[0][7][:3])
+        drawn_last = [s.camera.render_from(view, 0.0) for view in views]
+        # the drawing order before: the floor body's own picture, drawn first
+        p.changeVisualShape(floor, -1, rgbaColor=[*rgb, 1.0], physicsClientId=cid)
+        p.changeVisualShape(picture, -1, rgbaColor=[*rgb, 0.0], physicsClientId=cid)
+        drawn_first = [s.camera.render_from(view, 0.0) for view in views]
+    for a, b in zip(drawn_last, drawn_first, strict=True):
+        assert a is not None and b is not None
+        assert np.array_equal(a.rgb, b.rgb) and np.array_equal(a.depth_m, b.depth_m)
+        assert a.segmentation is not None and b.segmentation is not None
+        assert np.array_equal(a.segmentation, b.segmentation)
