@@ -47,7 +47,7 @@ class RunConfig:
     base: str = "sim"
     control_rate_hz: float = CONTROL_RATE_HZ
     # render every camera frame in colour whether or not anything reads it (as before the
-    # camera rendered only what the run needs; the throughput bench's baseline)
+    # camera rendered only what the run needs; the throughput bench's `_full_render` figures)
     full_render: bool = False
 
 
