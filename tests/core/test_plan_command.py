@@ -204,9 +204,8 @@ def test_plan_takes_set_overrides(tmp_path: Path, capsys: pytest.CaptureFixture[
 def test_a_room_without_a_prior_is_relaxed_quietly_and_said_once(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], caplog: pytest.LogCaptureFixture
 ) -> None:
-    """'down the hall': a hall has no marker objects, and this one (4 m wide, with a chair in
-    it) is no other region either, so it is the space the robot is in: relaxed at INFO by
-    design (nothing for a user to change), and the plan's summary says it once."""
+    """'down the hall': hall has no marker objects by design, so it is relaxed at INFO (nothing
+    for a user to change), and the plan's summary says it once, with the same reason."""
     import logging
 
     with caplog.at_level(logging.INFO, logger="gcvln"):
@@ -214,6 +213,5 @@ def test_a_room_without_a_prior_is_relaxed_quietly_and_said_once(
     out = capsys.readouterr().out
     relaxed = [r for r in caplog.records if "relaxed" in r.getMessage()]
     assert relaxed and all(r.levelno == logging.INFO for r in relaxed)
-    lines = [line for line in out.splitlines() if "o1.1:" in line and "relaxed" in line]
-    assert len(lines) == 1 and lines[0].endswith("type 4 (by design)")
-    assert out.count("no other region is the hall") == 1
+    assert out.count("room 'hall' has no object prior") == 1
+    assert "relaxed     o1.1: room 'hall' has no object prior: type 4 (by design)" in out

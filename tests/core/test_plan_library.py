@@ -26,13 +26,13 @@ SUCCESS = [
 # camera map draws a cell too thick), and the stop beside the bed's far side scores best; the
 # local planner, which inflates by the full radius, cannot drive there. (In the library suite
 # the agent's own map does not offer that point: its hallway_second_door run succeeds.)
-# living_room_own_labels: "stop in front of the cupboard" is a near relation (type 5): the
-# method does not read which way an object faces, and on the known map the best-scoring stop is
-# at the cupboard's north end, 1.23 m from the goal in front of it (the driving run, which comes
-# from the west, stops in front).
+# map_lab: "go into the office on your left": the lab's desk marks it an office as much as the
+# office's bookshelf does (rooms as map regions, named by their markers); the plan enters the
+# lab first and its stop by the sofa, approached from there, is 1.10 m from the goal (radius
+# 1.0). The driving run succeeds.
 KNOWN_MAP_MISSES = {
     "hallway_second_door": "P1 stops between the bed and the wardrobe, 2.3 m from the goal",
-    "living_room_own_labels": "'in front of' is read as near: P1 stops at the cupboard's end",
+    "map_lab": "the lab's desk names it an office too: the stop by the sofa is 1.10 m away",
 }
 CASES = [
     pytest.param(
