@@ -49,7 +49,7 @@ from gcvln.agent.rooms import is_passage, room_key, room_markers
 from gcvln.config import AgentConfig
 from gcvln.errors import GcvlnError
 from gcvln.geometry.outline import Outline
-from gcvln.graph import ConstraintType, GraphConstraint, NodeKind, waypoint_name
+from gcvln.graph import ConstraintType, GraphConstraint, GraphNode, NodeKind, waypoint_name
 from gcvln.graph.library import XY, BoundConstraint, Constraint, EdgeRole
 from gcvln.graph.terms import InsideBoxTerm
 from gcvln.instruction.graph import Direction, Relation
@@ -211,16 +211,14 @@ class NodeSolver:
             constraints, origin, level, level == levels - 1, robot_xy,
             self.landmarks(constraints, coords),
         )  # fmt: skip
-        if not sols and self.config.rooms.segments:
+        if not sols and any(isinstance(t, RegionBandTerm) for c in constraints for t in c.terms):
             # No place meets the rooms' regions (an open plan one cannot leave, a room cut
             # where the map is unsure): the stage as the rooms' markers alone place it.
-            plain = self.bind_waypoint(name, coords, tree.path_outlines(), rooms=False)
-            if any(isinstance(t, RegionBandTerm) for c in constraints for t in c.terms):
-                constraints = plain
-                sols = self.p1(
-                    constraints, origin, level, level == levels - 1, robot_xy,
-                    self.landmarks(constraints, coords),
-                )  # fmt: skip
+            constraints = self.bind_waypoint(name, coords, tree.path_outlines(), rooms=False)
+            sols = self.p1(
+                constraints, origin, level, level == levels - 1, robot_xy,
+                self.landmarks(constraints, coords),
+            )  # fmt: skip
         return NodeSolve(name, Outcome.SOLVED, constraints, tuple(sols), (), origin, robot_xy)
 
     def _object(
@@ -305,10 +303,11 @@ class NodeSolver:
             name, Outcome.SOLVED, constraints, tuple(sols), tuple(frontiers), origin, robot_xy
         )
 
-    def _segmentation(self) -> Segmentation:
-        return self.rooms.segmentation(
-            self.view.grid, self.view.object_candidates(), self.view.fully_known
-        )
+    def _segmentation(self, objects: Sequence[ObjectCandidate] | None = None) -> Segmentation:
+        """The map's rooms (from `objects`, default the view's candidates now)."""
+        if objects is None:
+            objects = self.view.object_candidates()
+        return self.rooms.segmentation(self.view.grid, objects, self.view.fully_known)
 
     def _rooms(
         self, room: str, constraints: tuple[BoundConstraint, ...], origin_xy: XY
@@ -316,7 +315,7 @@ class NodeSolver:
         """The regions that may be `room`, as their interior points, best first (those that
         meet the room node's own constraints first); None when the stage starts in one."""
         objects = self.view.object_candidates()
-        seg = self._segmentation()
+        seg = self._segmentation(objects)
         if self.rooms.inside(room, origin_xy, seg, objects):
             return None
         start = seg.label_at(origin_xy)
@@ -406,18 +405,19 @@ class NodeSolver:
         return BoundConstraint(c.spec, (*c.terms, term))
 
     def _is_object(self, node_name: str) -> bool:
-        try:
-            node = self.k.node(node_name)
-        except (KeyError, GcvlnError):
-            return False
-        return node.kind is NodeKind.OBJECT
+        node = self._node_or_none(node_name)
+        return node is not None and node.kind is NodeKind.OBJECT
 
     def _is_room(self, node_name: str) -> bool:
+        node = self._node_or_none(node_name)
+        return node is not None and node.ref is not None and node.ref.room
+
+    def _node_or_none(self, node_name: str) -> GraphNode | None:
+        """K's node of that name (a constraint's parent may be "robot" or a frontier)."""
         try:
-            node = self.k.node(node_name)
-        except (KeyError, GcvlnError):
-            return False
-        return node.ref is not None and node.ref.room
+            return self.k.node(node_name)
+        except GcvlnError:
+            return None
 
     # -- the parts, for the agent's re-solves ---------------------------------------------------
     def bind_waypoint(

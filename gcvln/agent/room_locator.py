@@ -46,7 +46,10 @@ class RoomLocator:
     def __init__(self, config: AgentConfig, matches: Callable[[str, str], bool]) -> None:
         self.config = config
         self.matches = matches
-        self._cache: tuple[tuple[int, int, bool], Segmentation, list[ObjectCandidate]] | None = None
+        self._cache: tuple[tuple[int, int, bool], Segmentation] | None = None
+        # (segmentation, the objects' labels and places, their scores)
+        self._scores_of: tuple[Segmentation, tuple[tuple[str, XY], ...],
+                               dict[int, dict[str, float]]] | None = None  # fmt: skip
 
     def segmentation(
         self, grid: OccupancyGrid, objects: Sequence[ObjectCandidate], known: bool = False
@@ -63,7 +66,7 @@ class RoomLocator:
         seg = segment_rooms(
             grid.frame, free, walls, self.config.rooms.door_max_width_m, drop_edge=known
         )
-        self._cache = (key, seg, list(objects))
+        self._cache = (key, seg)
         return seg
 
     def regions_named(
@@ -111,26 +114,31 @@ class RoomLocator:
         self, seg: Segmentation, objects: Sequence[ObjectCandidate]
     ) -> dict[int, dict[str, float]]:
         """region -> room type -> how strongly the markers standing in it say that type (each
-        marker type counted once per region, weighed by gcvln.agent.rooms.marker_weights)."""
+        object label counted once per region and type, weighed by
+        gcvln.agent.rooms.marker_weights). Computed once per segmentation and objects."""
+        placed = tuple((o.label, o.xy) for o in objects)
+        cached = self._scores_of
+        if cached is not None and cached[0] is seg and cached[1] == placed:
+            return cached[2]
+        weights = {room_type: marker_weights(room_type) for room_type in ROOM_PRIOR}
         out: dict[int, dict[str, float]] = {}
-        seen: set[tuple[int, str]] = set()
+        seen: set[tuple[int, str, str]] = set()
         for o in objects:
             label = 0
-            for room_type in ROOM_PRIOR:
-                weights = marker_weights(room_type)
-                hit = [m for m in weights if self.matches(m, o.label)]
+            for room_type, marks in weights.items():
+                hit = [marks[m] for m in marks if self.matches(m, o.label)]
                 if not hit:
                     continue
                 if label == 0:
                     label = seg.label_at(o.xy, snap_m=0.8)
                     if label == 0:
                         break
-                best = max(hit, key=lambda m: weights[m])
-                if (label, room_type + "/" + o.label) in seen:
+                if (label, room_type, o.label) in seen:
                     continue
-                seen.add((label, room_type + "/" + o.label))
+                seen.add((label, room_type, o.label))
                 scores = out.setdefault(label, {})
-                scores[room_type] = scores.get(room_type, 0.0) + weights[best]
+                scores[room_type] = scores.get(room_type, 0.0) + max(hit)
+        self._scores_of = (seg, placed, out)
         return out
 
     def inside(

@@ -11,8 +11,7 @@ it is seen. Map frame, metres; the grid's rows are y, its columns x.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from functools import cached_property
+from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
@@ -48,7 +47,8 @@ class Segmentation:
     frame: GridFrame
     labels: IntArray
     regions: tuple[Region, ...]
-    components: IntArray | None = None  # connected free space, doorways open (0: none)
+    # Signed distance fields already computed, by region label.
+    _sdf_cache: dict[int, FloatArray] = field(default_factory=dict, repr=False)
 
     def component_at(self, xy: XY) -> int:
         """The connected free space xy stands in (the region's there, 0 if none)."""
@@ -83,22 +83,15 @@ class Segmentation:
         return None
 
     def signed_distance(self, label: int) -> FloatArray:
-        """Metres inside region `label` (positive) or outside it (negative), per cell."""
-        return self._sdf(label)
-
-    def _sdf(self, label: int) -> FloatArray:
-        cache = self._sdf_cache
-        if label not in cache:
+        """Metres inside region `label` (positive) or outside it (negative), per cell
+        (computed once per region)."""
+        if label not in self._sdf_cache:
             inside = self.labels == label
             cell = self.frame.cell_m
             out_d = ndimage.distance_transform_edt(~inside) * cell
             in_d = ndimage.distance_transform_edt(inside) * cell
-            cache[label] = np.asarray(np.where(inside, in_d, -out_d), dtype=float)
-        return cache[label]
-
-    @cached_property
-    def _sdf_cache(self) -> dict[int, FloatArray]:
-        return {}
+            self._sdf_cache[label] = np.asarray(np.where(inside, in_d, -out_d), dtype=float)
+        return self._sdf_cache[label]
 
 
 def segment_rooms(
@@ -155,7 +148,7 @@ def segment_rooms(
                 int(components[r + r0, c + c0]),
             )
         )  # fmt: skip
-    return Segmentation(frame, out, tuple(regions), components)
+    return Segmentation(frame, out, tuple(regions))
 
 
 def doorway_cells(
