@@ -12,6 +12,14 @@ from pathlib import Path
 from testbench.hal.framelog import FrameRecord, read_jsonl
 
 TESTBENCH = [sys.executable, "-m", "testbench"]
+
+
+def default_stop_signals() -> None:
+    """A child's preexec_fn: it starts as from a terminal, whatever the test runner ignores."""
+    from testbench.hal.stop_path import STOP_SIGNALS
+
+    for s in STOP_SIGNALS:
+        signal.signal(s, signal.SIG_DFL)
 SPEED_SET = 0x12
 STATE_SET = 0x11
 

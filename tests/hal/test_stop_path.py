@@ -27,6 +27,7 @@ from tests.conftest import REPO_ROOT
 from tests.hal.pty_chassis import (
     TESTBENCH,
     assert_stopped_with_zero_and_brake,
+    default_stop_signals,
     received,
     run_chassis,
     wait_until_driving,
@@ -241,12 +242,6 @@ def test_a_stop_signal_during_a_simulated_run_closes_the_hil_base(kind: str) -> 
 # --- testbench jog, killed while it drives ---------------------------------------------------
 
 
-def _default_stop_signals() -> None:
-    """The child starts as from a terminal, whatever the test runner ignores."""
-    for s in STOP_SIGNALS:
-        signal.signal(s, signal.SIG_DFL)
-
-
 @pytest.fixture
 def chassis(tmp_path: Path) -> Iterator[tuple[str, Path, int]]:
     yield from run_chassis(tmp_path)
@@ -274,7 +269,7 @@ def test_a_stop_signal_during_jog_ends_with_zero_and_brake(
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
-        preexec_fn=_default_stop_signals,
+        preexec_fn=default_stop_signals,
     )
     try:
         wait_until_driving(record, 20.0, lambda: proc.poll() is None)

@@ -13,11 +13,11 @@ from pathlib import Path
 
 import pytest
 
-from testbench.hal.stop_path import STOP_SIGNALS
 from tests.conftest import REPO_ROOT
 from tests.hal.pty_chassis import (
     SPEED_SET,
     assert_stopped_with_zero_and_brake,
+    default_stop_signals,
     received,
     run_chassis,
     wait_until_driving,
@@ -46,12 +46,6 @@ agent: {kind: reference}
 """
 
 
-def _default_stop_signals() -> None:
-    """The run starts as from a terminal, whatever the test runner ignores."""
-    for s in STOP_SIGNALS:
-        signal.signal(s, signal.SIG_DFL)
-
-
 @pytest.fixture
 def chassis(tmp_path: Path) -> Iterator[tuple[str, Path, int]]:
     yield from run_chassis(tmp_path)
@@ -78,7 +72,7 @@ def test_a_stop_signal_during_an_on_robot_run_ends_with_zero_and_brake(
                 str(scenario), "--hardware", str(hw), "--yes", "--out", str(out),
             ],
             cwd=REPO_ROOT, stdout=subprocess.PIPE, stderr=err_sink, stdin=subprocess.DEVNULL,
-            text=True, preexec_fn=_default_stop_signals,
+            text=True, preexec_fn=default_stop_signals,
         )  # fmt: skip
         try:
             wait_until_driving(record, 30.0, lambda: proc.poll() is None)
