@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import functools
 import json
-import os
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -17,15 +16,14 @@ from testbench.cli.commands.suite import _row_text
 from testbench.errors import BadInputError, ScenarioError
 from testbench.runner.suite.engines import make_engine
 from testbench.runner.suite.run import (
-    SuiteJob,
     expand_paths,
     plan_jobs,
-    run_job,
     run_suite,
     summarise,
     verdict,
     write_junit,
 )
+from tests.runner.dying_job import dying_job
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
@@ -203,17 +201,6 @@ def test_suite_cli_two_workers(tmp_path: Path) -> None:
     assert summary["scenarios"] == 2 and summary["sr"] == 1.0
     assert len(ET.parse(tmp_path / "j.xml").getroot().findall("testcase")) == 2
     assert (tmp_path / "summary.md").read_text().count("| met |") == 2
-
-
-def dying_job(board: Path, job: SuiteJob) -> dict[str, object]:
-    """corridor's worker process dies on every attempt; hall's on its first attempt only."""
-    if job.name == "corridor":
-        os._exit(1)
-    marker = board / "hall-died-once"
-    if job.name == "hall" and not marker.exists():
-        marker.write_text("")
-        os._exit(1)
-    return run_job(job)
 
 
 def _suite_with_deaths(tmp_path: Path, names: list[str]) -> dict[str, dict[str, object]]:

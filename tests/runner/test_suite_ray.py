@@ -20,8 +20,9 @@ import pytest
 
 from testbench.cli import main
 from testbench.runner.suite.engines import make_engine
-from testbench.runner.suite.run import SuiteJob, run_job, run_suite
+from testbench.runner.suite.run import SuiteJob, run_suite
 from tests.conftest import SCENARIOS_DIR
+from tests.runner.dying_job import dying_job
 
 ray = pytest.importorskip("ray")
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(300)]
@@ -84,17 +85,6 @@ def test_ray_runs_equal_local_runs(tmp_path: Path) -> None:
         "office[seed=11]",
     ]
     assert (tmp_path / "ray" / "summary.md").read_text().count("| FAILED: ") == 3
-
-
-def dying_job(board: Path, job: SuiteJob) -> dict[str, Any]:
-    """corridor's worker dies on every attempt; hall's on its first attempt only."""
-    if job.name == "corridor":
-        os._exit(1)
-    marker = board / "hall-died-once"
-    if job.name == "hall" and not marker.exists():
-        marker.write_text("")
-        os._exit(1)
-    return run_job(job)
 
 
 def test_a_worker_that_dies_is_retried_once_then_an_error(tmp_path: Path) -> None:
