@@ -33,19 +33,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from ablation_report import bootstrap_interval  # noqa: E402
 
+from testbench.runner.suite.stats import wilson_interval  # noqa: E402
+
 AGENTS = ("gcvln", "reference", "landmark")
-Z_95 = 1.959964
-
-
-def wilson_interval(successes: int, n: int, z: float = Z_95) -> tuple[float, float]:
-    """The Wilson score interval of a rate (95 % by default); (nan, nan) for n = 0."""
-    if n == 0:
-        return (math.nan, math.nan)
-    p = successes / n
-    denom = 1 + z * z / n
-    centre = (p + z * z / (2 * n)) / denom
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
-    return (max(0.0, centre - half), min(1.0, centre + half))
 
 
 def metrics(rows: Sequence[dict[str, Any]], seed: int = 0) -> dict[str, Any]:
