@@ -1,12 +1,14 @@
 """Rooms as regions of the map: known free space cut at its doorways.
 
-A doorway is a gap in a wall: two wall ends at most `door_max_width_m` apart along x or y,
-the wall no thicker than `wall_max_thickness_m`. Closing the gap (morphologically, along the
-wall) fills a thin bridge of cells; those bridges are the doorways, and the connected free
-space between them are the rooms. A corridor is as narrow as a door but long, so closing it
-fills a deep band, which is not a doorway. An opening wider than a door (an open plan) joins
-two areas into one. Unknown cells belong to no region, so on the agent's map a room grows as
-it is seen. Map frame, metres; the grid's rows are y, its columns x.
+A doorway is a gap in a wall: two wall ends at most `door_max_width_m` apart along the
+building's axes, the wall no thicker than `wall_max_thickness_m`. The axes are the walls'
+dominant direction (modulo 90 degrees, `wall_angle_rad`), not the map's: the map is in the
+robot's odometry frame, which is turned by whatever heading the robot started with. Closing the
+gap (morphologically, along the wall) fills a thin bridge of cells; those bridges are the
+doorways, and the connected free space between them are the rooms. A corridor is as narrow as a
+door but long, so closing it fills a deep band, which is not a doorway. An opening wider than a
+door (an open plan) joins two areas into one. Unknown cells belong to no region, so on the
+agent's map a room grows as it is seen. Map frame, metres; the grid's rows are y, its columns x.
 """
 
 from __future__ import annotations
@@ -110,7 +112,7 @@ def segment_rooms(
     empty = Segmentation(frame, np.zeros(free.shape, dtype=np.int32), ())
     if free.size == 0 or not free.any():
         return empty
-    doors = doorway_cells(obstacles, cell, door_max_width_m, wall_max_thickness_m)
+    doors = doorway_cells_along_walls(obstacles, cell, door_max_width_m, wall_max_thickness_m)
     rooms, n = ndimage.label(free & ~doors)
     if n == 0:
         return empty
@@ -170,6 +172,64 @@ def doorway_cells(
         lengths = ndimage.sum_labels(np.ones(runs.shape), runs, index=np.arange(n + 1))
         out |= fill & (lengths[runs] <= depth)
     return out
+
+
+def wall_angle_rad(obstacles: BoolArray, smooth_cells: float = 2.0) -> float:
+    """The walls' dominant direction modulo 90 degrees, in [-pi/4, pi/4) (map frame, x
+    towards y positive): the mean of four times the edges' normal angles, each weighed by its
+    squared gradient, on the obstacle raster smoothed by `smooth_cells` (a staircase of cells
+    then has the slope of the wall it rasterises). 0 without edges."""
+    if not obstacles.any():
+        return 0.0
+    smooth = ndimage.gaussian_filter(obstacles.astype(float), smooth_cells)
+    grad_y = ndimage.sobel(smooth, axis=0)
+    grad_x = ndimage.sobel(smooth, axis=1)
+    weight = grad_x * grad_x + grad_y * grad_y
+    total = complex(np.sum(weight * np.exp(4j * np.arctan2(grad_y, grad_x))))
+    if abs(total) <= 1e-12:
+        return 0.0
+    angle = float(np.angle(total)) / 4.0
+    return angle if angle < np.pi / 4 else angle - np.pi / 2
+
+
+def doorway_cells_along_walls(
+    obstacles: BoolArray,
+    cell_m: float,
+    max_width_m: float,
+    max_thickness_m: float,
+    min_angle_rad: float = np.radians(1.0),
+) -> BoolArray:
+    """`doorway_cells` along the walls' own axes (`wall_angle_rad`): the obstacles are turned
+    onto the raster's axes (nearest cell), the doorways found there and turned back, grown by a
+    cell so that a turned bridge still seals its gap. Within min_angle_rad of the raster's
+    axes, `doorway_cells` as it is."""
+    angle = wall_angle_rad(obstacles)
+    if abs(angle) < min_angle_rad:
+        return doorway_cells(obstacles, cell_m, max_width_m, max_thickness_m)
+    # (row, col) = (y, x). `to_map` sends a turned cell to the map cell it samples: the turned
+    # raster's column axis lies along the walls' direction (cos, sin) in (x, y).
+    cos, sin = float(np.cos(angle)), float(np.sin(angle))
+    to_map = np.asarray([[cos, sin], [-sin, cos]])
+    rows, cols = obstacles.shape
+    shape = (
+        int(np.ceil(rows * abs(cos) + cols * abs(sin))) + 2,
+        int(np.ceil(cols * abs(cos) + rows * abs(sin))) + 2,
+    )
+    centre = (np.asarray(obstacles.shape, dtype=float) - 1.0) / 2.0
+    turned_centre = (np.asarray(shape, dtype=float) - 1.0) / 2.0
+    offset = centre - to_map @ turned_centre
+    turned = ndimage.affine_transform(
+        obstacles.astype(np.uint8), to_map, offset=offset, output_shape=shape, order=0
+    ).astype(bool)
+    doors = doorway_cells(turned, cell_m, max_width_m, max_thickness_m)
+    if not doors.any():
+        return np.zeros_like(obstacles)
+    back = ndimage.affine_transform(
+        doors.astype(np.uint8), to_map.T, offset=-to_map.T @ offset,
+        output_shape=obstacles.shape, order=0,
+    ).astype(bool)  # fmt: skip
+    grown = ndimage.binary_dilation(back, structure=ndimage.generate_binary_structure(2, 1))
+    return np.asarray(grown & ~obstacles, dtype=bool)
 
 
 def _across(shape: tuple[int, int]) -> BoolArray:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from gcvln.agent.room_locator import RoomLocator
-from gcvln.agent.room_segments import region_band, segment_rooms
+from gcvln.agent.room_segments import region_band, segment_rooms, wall_angle_rad
 from gcvln.agent.rooms import is_passage, room_key
 from gcvln.config import AgentConfig
 from gcvln.geometry.grid import GridFrame
@@ -18,12 +18,25 @@ from gcvln.solver.objects import ObjectCandidate
 CELL_M = 0.05
 
 
-def _walls() -> tuple[GridFrame, np.ndarray]:
+def _turned(xy: tuple[float, float], angle_deg: float) -> tuple[float, float]:
+    """A layout point in the map frame, the layout turned by angle_deg about the origin."""
+    a = np.radians(angle_deg)
+    return (xy[0] * np.cos(a) - xy[1] * np.sin(a), xy[0] * np.sin(a) + xy[1] * np.cos(a))
+
+
+def _walls(angle_deg: float = 0.0) -> tuple[GridFrame, np.ndarray]:
     """Two 4 x 4 m rooms side by side (x 0-4 and 4-8, y 0-4) joined by a 1 m door at
     y 1.5-2.5, and a 1.2 m wide, 8 m long corridor along their top (y 4.1-5.3) entered from
-    the left room by a 0.9 m door at x 1-1.9. Walls 0.1 m thick."""
-    frame = GridFrame((-0.5, -0.5), CELL_M, (130, 190))
-    xs, ys = frame.cell_centres()
+    the left room by a 0.9 m door at x 1-1.9. Walls 0.1 m thick. The layout is turned by
+    angle_deg about the origin (a robot that started at that heading maps it so)."""
+    if angle_deg == 0.0:
+        frame = GridFrame((-0.5, -0.5), CELL_M, (130, 190))
+        xs, ys = frame.cell_centres()
+    else:
+        frame = GridFrame((-8.0, -8.0), CELL_M, (360, 360))
+        mx, my = frame.cell_centres()
+        a = np.radians(angle_deg)  # the map cell's place in the layout's own frame
+        xs, ys = mx * np.cos(a) + my * np.sin(a), -mx * np.sin(a) + my * np.cos(a)
     wall = np.zeros(frame.shape, dtype=bool)
 
     def box(x0: float, x1: float, y0: float, y1: float) -> None:
@@ -51,6 +64,26 @@ def test_doorways_cut_rooms_and_the_corridor_stays_whole() -> None:
     region = seg.region(corridor)
     assert region is not None and region.width_m < 1.5
     assert seg.region(left) is not None and seg.region(left).width_m > 3.0  # type: ignore[union-attr]
+
+
+def test_doorways_are_found_along_walls_turned_off_the_map_axes() -> None:
+    for angle_deg in (15.0, 30.0, -40.0, 85.0):
+        frame, wall = _walls(angle_deg)
+        xs, ys = frame.cell_centres()
+        a = np.radians(angle_deg)
+        us, vs = xs * np.cos(a) + ys * np.sin(a), -xs * np.sin(a) + ys * np.cos(a)
+        inside = (us > -0.05) & (us < 8.05) & (vs > -0.05) & (vs < 5.35)
+        seg = segment_rooms(frame, inside & ~wall, wall)
+        places = [_turned(p, angle_deg) for p in ((2.0, 2.0), (6.0, 2.0), (6.0, 4.7))]
+        left, right, corridor = (seg.label_at(p) for p in places)
+        assert len({left, right, corridor}) == 3 and 0 not in (left, right, corridor), angle_deg
+        assert seg.label_at(_turned((1.0, 4.7), angle_deg)) == corridor, angle_deg
+
+
+def test_wall_angle_is_the_layouts_turn_modulo_90_degrees() -> None:
+    for angle_deg, expected in ((0.0, 0.0), (15.0, 15.0), (-40.0, -40.0), (85.0, -5.0)):
+        _, wall = _walls(angle_deg)
+        assert abs(np.degrees(wall_angle_rad(wall)) - expected) < 1.5, angle_deg
 
 
 def test_region_band_inside_and_just_outside() -> None:
