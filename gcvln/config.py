@@ -235,6 +235,14 @@ class RoomsConfig:
     passage_max_width_m: float = 2.6
     passage_min_elongation: float = 2.5
     object_room_depth_m: float = 0.3
+    # With segments, the words say where the robot stands: a room the stage goes out of
+    # ("exit the study", "get out of the kitchen") is the region it starts in, whatever its
+    # markers say, and one it goes into ("walk into the bedroom", "go to the kitchen") is not
+    # (False: the markers of the start's region decide both).
+    trust_motion: bool = True
+    # With segments, unknown floor within this of where the robot stood counts as free (the
+    # camera does not see the floor next to the robot; 0: off).
+    stood_free_m: float = 1.6
 
 
 @dataclass(frozen=True)

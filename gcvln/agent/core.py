@@ -123,9 +123,11 @@ class GcvlnAgent:
         self.events = EventLog()
         k = build_graph_constraint(graph, self.config)
         self.order = sort_graph_constraint(k)
+        rooms = self.config.rooms
         unlocatable = unlocatable_nodes(
-            k, self.matcher, known_labels, passages_located=self.config.rooms.locate_passages
-        )
+            k, self.matcher, known_labels, passages_located=rooms.locate_passages,
+            left_rooms_located=rooms.segments and rooms.trust_motion,
+        )  # fmt: skip
         self.perception = Perception(
             self.config, robot, detector, self.matcher, detector_prompts(k, unlocatable)
         )

@@ -52,7 +52,7 @@ from gcvln.geometry.outline import Outline
 from gcvln.graph import ConstraintType, GraphConstraint, GraphNode, NodeKind, waypoint_name
 from gcvln.graph.library import XY, BoundConstraint, Constraint, EdgeRole
 from gcvln.graph.terms import InsideBoxTerm
-from gcvln.instruction.graph import Direction, Relation
+from gcvln.instruction.graph import Direction, Relation, RoomMotion
 from gcvln.ports import LabelMatcher
 from gcvln.solver import ClearanceField, ObjectCandidate, make_waypoint_solver, solve_object
 from gcvln.solver import solve_waypoint as solve_p1
@@ -95,6 +95,8 @@ class NodeSolve:
 # since there is nothing a user should change. The others (a name no detector label matches)
 # stay warnings: the instruction or the scenario may want a different word.
 BY_DESIGN = " (by design)"
+# Places the robot stood when solving, kept at least this far apart (the rooms' segmentation).
+_STOOD_SPACING_M = 0.5
 
 
 def unlocatable_nodes(
@@ -102,15 +104,20 @@ def unlocatable_nodes(
     matcher: LabelMatcher,
     known_labels: Sequence[str] | None,
     passages_located: bool = False,
+    left_rooms_located: bool = False,
 ) -> dict[str, str]:
     """Object and room nodes no map can ever locate, with why: a room the marker prior does not
     know (a passage too unless `passages_located`: config rooms.segments finds halls and
     corridors by their shape), or one whose markers (an object whose name) no label of the
-    closed vocabulary `known_labels` names (None: an open vocabulary, anything can be seen)."""
+    closed vocabulary `known_labels` names (None: an open vocabulary, anything can be seen).
+    left_rooms_located: a room the stage leaves is the one it starts in, markers or none
+    (config rooms.trust_motion)."""
     out: dict[str, str] = {}
     for node in k.nodes:
         ref = node.ref
         if node.kind is not NodeKind.OBJECT or ref is None:
+            continue
+        if ref.room and left_rooms_located and ref.motion is RoomMotion.LEAVE:
             continue
         if ref.room:
             markers = room_markers(ref.name)
@@ -176,6 +183,7 @@ class NodeSolver:
         self.solver = make_waypoint_solver(config)
         self.rooms = RoomLocator(config, matcher.matches)
         self._by_markers: set[str] = set()  # room nodes solved by their markers' centre
+        self._stood_xy: list[XY] = []  # where the robot stood when solving (odom, m)
         self._obstacle_cache: tuple[int, ClearanceField] | None = None  # (map version, field)
         for name, why in (unlocatable or {}).items():
             self.relax(name, why)
@@ -189,6 +197,8 @@ class NodeSolver:
         node = self.k.node(name)
         coords = tree.path_coords()
         level = tree.level_to_solve
+        if not any(math.dist(robot_xy, p) < _STOOD_SPACING_M for p in self._stood_xy):
+            self._stood_xy.append((float(robot_xy[0]), float(robot_xy[1])))
         if node.kind is NodeKind.WAYPOINT:
             return self._waypoint(name, level, len(tree.order), coords, tree, robot_xy)
         return self._object(name, level, coords, tree.drive_point(), robot_xy, explored_xy)
@@ -240,8 +250,8 @@ class NodeSolver:
         direction = self.k.stage_direction_rad(node.stage, coords, self.start_yaw_rad)
         candidates: list[ObjectCandidate] = []
         if ref.room and self.config.rooms.segments:
-            sols_xy = self._rooms(ref.name, constraints, origin)
-            if sols_xy is None and is_passage(ref.name):
+            sols_xy = self._rooms(ref.name, constraints, origin, ref.motion)
+            if sols_xy is None and is_passage(ref.name) and ref.motion is not RoomMotion.LEAVE:
                 # "Down the hall" from inside it: as a room without markers always was.
                 self.relax(name, f"the stage starts in the {ref.name}: type 4{BY_DESIGN}")
                 return NodeSolve(name, Outcome.RELAXED, (), (origin,), (), origin, robot_xy)
@@ -307,16 +317,27 @@ class NodeSolver:
         """The map's rooms (from `objects`, default the view's candidates now)."""
         if objects is None:
             objects = self.view.object_candidates()
-        return self.rooms.segmentation(self.view.grid, objects, self.view.fully_known)
+        return self.rooms.segmentation(
+            self.view.grid, objects, self.view.fully_known, tuple(self._stood_xy)
+        )
 
     def _rooms(
-        self, room: str, constraints: tuple[BoundConstraint, ...], origin_xy: XY
+        self,
+        room: str,
+        constraints: tuple[BoundConstraint, ...],
+        origin_xy: XY,
+        motion: RoomMotion | None = None,
     ) -> list[XY] | None:
         """The regions that may be `room`, as their interior points, best first (those that
-        meet the room node's own constraints first); None when the stage starts in one."""
+        meet the room node's own constraints first); None when the stage starts in one.
+        With rooms.trust_motion, the words decide that: a room the stage leaves ("exit the
+        study") is the one it starts in, one it enters ("go into the kitchen") is another."""
         objects = self.view.object_candidates()
         seg = self._segmentation(objects)
-        if self.rooms.inside(room, origin_xy, seg, objects):
+        trust = self.config.rooms.trust_motion and motion is not None
+        if trust and motion is RoomMotion.LEAVE:
+            return None
+        if not trust and self.rooms.inside(room, origin_xy, seg, objects):
             return None
         start = seg.label_at(origin_xy)
         here = seg.component_at(origin_xy)  # rooms one cannot walk to (outside) are no rooms
@@ -357,8 +378,9 @@ class NodeSolver:
             seg = seg or self._segmentation()
             ref = self.k.node(room).ref
             assert ref is not None
+            leaving = self.config.rooms.trust_motion and ref.motion is RoomMotion.LEAVE
             term, how = self.rooms.waypoint_term(
-                seg, coords[room], origin, ref.relation, ref.name
+                seg, coords[room], origin, ref.relation, ref.name, leaving=leaving
             )
             if how == "along":
                 placed.append((BoundConstraint(c.spec.with_type(ConstraintType.ANY), ()), None,

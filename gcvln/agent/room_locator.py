@@ -46,23 +46,32 @@ class RoomLocator:
     def __init__(self, config: AgentConfig, matches: Callable[[str, str], bool]) -> None:
         self.config = config
         self.matches = matches
-        self._cache: tuple[tuple[int, int, bool], Segmentation] | None = None
+        self._cache: tuple[tuple[int, int, bool, tuple[XY, ...]], Segmentation] | None = None
         # (segmentation, the objects' labels and places, their scores)
         self._scores_of: tuple[Segmentation, tuple[tuple[str, XY], ...],
                                dict[int, dict[str, float]]] | None = None  # fmt: skip
 
     def segmentation(
-        self, grid: OccupancyGrid, objects: Sequence[ObjectCandidate], known: bool = False
+        self,
+        grid: OccupancyGrid,
+        objects: Sequence[ObjectCandidate],
+        known: bool = False,
+        stood_xy: Sequence[XY] = (),
     ) -> Segmentation:
         """The map's regions. known: a fully known map, whose free space runs round the
-        building to the map's edge (regions touching the edge are that outside, not rooms)."""
-        key = (grid.version, len(objects), known)
+        building to the map's edge (regions touching the edge are that outside, not rooms).
+        stood_xy: where the robot has stood; the unknown floor within rooms.stood_free_m of
+        those places (below the camera's view) counts as free, so the room the robot stands
+        in is a region around it."""
+        key = (grid.version, len(objects), known, tuple(stood_xy))
         if self._cache is not None and self._cache[0] == key:
             return self._cache[1]
         occupied = grid.occupied
         furniture = _outline_cells(grid, [o for o in objects if not _is_door(o.label)])
         walls = occupied & ~furniture
         free = grid.free | (occupied & furniture)
+        if stood_xy and not known and self.config.rooms.stood_free_m > 0.0:
+            free |= grid.unknown & _discs(grid, stood_xy, self.config.rooms.stood_free_m)
         seg = segment_rooms(
             grid.frame, free, walls, self.config.rooms.door_max_width_m, drop_edge=known
         )
@@ -157,22 +166,70 @@ class RoomLocator:
         )
 
     def waypoint_term(
-        self, seg: Segmentation, room_xy: XY, origin_xy: XY, relation: Relation, name: str = ""
+        self,
+        seg: Segmentation,
+        room_xy: XY,
+        origin_xy: XY,
+        relation: Relation,
+        name: str = "",
+        leaving: bool = False,
     ) -> tuple[RegionBandTerm | None, str]:
         """Where a stage that starts at origin_xy and names the room solved at room_xy may end,
         and how: "enter", "leave", "stay" or "along" (a passage one stands in: no term, the
-        stage's direction leads); no term either when room_xy is on no region."""
+        stage's direction leads); no term either when room_xy is on no region. leaving: the
+        words say the stage goes out of the room ("exit the hall"), a passage too."""
         cfg = self.config.rooms
         label = seg.label_at(room_xy)
+        if label == 0 and leaving:
+            # The room one leaves is not a region yet (a small room seen in pieces): the
+            # stage ends just inside the region nearest to where it starts, past its doorway.
+            near = nearest_region(seg, origin_xy, cfg.leave_max_m)
+            if near == 0:
+                return None, "stay"
+            return region_band(seg, near, cfg.object_room_depth_m, cfg.leave_max_m), "leave"
         if label == 0:
             return None, "stay"
         if label != seg.label_at(origin_xy):
             return region_band(seg, label, cfg.enter_depth_m, np.inf), "enter"
+        if leaving:
+            return region_band(seg, label, -cfg.leave_max_m, -cfg.leave_min_m), "leave"
         if is_passage(name):
             return None, "along"  # "down the hall": the stage's direction leads, no bound
         if relation is Relation.THROUGH:
             return region_band(seg, label, -cfg.leave_max_m, -cfg.leave_min_m), "leave"
         return region_band(seg, label, 0.3, np.inf), "stay"
+
+
+def nearest_region(seg: Segmentation, xy: XY, within_m: float) -> int:
+    """The label of the region with a cell nearest to xy, at most within_m away; 0 if none."""
+    cell = seg.frame.cell_m
+    k = int(np.ceil(within_m / cell))
+    r, c = (int(v) for v in seg.frame.to_cell(np.asarray([xy], dtype=float))[0])
+    r0, c0 = max(r - k, 0), max(c - k, 0)
+    window = seg.labels[r0 : max(r + k + 1, 0), c0 : max(c + k + 1, 0)]
+    rows, cols = np.nonzero(window)
+    if rows.size == 0:
+        return 0
+    d2 = (rows + r0 - r) ** 2 + (cols + c0 - c) ** 2
+    i = int(np.argmin(d2))
+    return int(window[rows[i], cols[i]]) if d2[i] <= k * k else 0
+
+
+def _discs(grid: OccupancyGrid, centres_xy: Sequence[XY], radius_m: float) -> np.ndarray:
+    """The grid's cells within radius_m of any of the centres."""
+    frame = grid.frame
+    out = np.zeros(frame.shape, dtype=bool)
+    k = int(np.ceil(radius_m / frame.cell_m))
+    offsets = np.arange(-k, k + 1)
+    disc = offsets[:, None] ** 2 + offsets[None, :] ** 2 <= (radius_m / frame.cell_m) ** 2
+    for xy in centres_xy:
+        r, c = (int(v) for v in frame.to_cell(np.asarray([xy], dtype=float))[0])
+        r0, r1 = max(r - k, 0), min(r + k + 1, frame.shape[0])
+        c0, c1 = max(c - k, 0), min(c + k + 1, frame.shape[1])
+        if r0 >= r1 or c0 >= c1:
+            continue
+        out[r0:r1, c0:c1] |= disc[r0 - (r - k) : r1 - (r - k), c0 - (c - k) : c1 - (c - k)]
+    return out
 
 
 def _is_door(label: str) -> bool:

@@ -48,6 +48,13 @@ class Relation(str, enum.Enum):
         return self in (Relation.THROUGH, Relation.WEAVE, Relation.NEAR, Relation.PASS)
 
 
+class RoomMotion(str, enum.Enum):
+    """How a stage moves with respect to a room it names: into it or out of it."""
+
+    ENTER = "enter"
+    LEAVE = "leave"
+
+
 DIRECTION_ANGLE_DEG = {
     Direction.FRONT: 0.0,
     Direction.LEFT: 90.0,
@@ -70,6 +77,8 @@ class ObjectRef:
     relation: Relation
     ordinal: int | None = None
     room: bool = False
+    # A room the stage goes into ("enter") or out of ("leave"), when the words say so.
+    motion: RoomMotion | None = None
 
     def to_json(self) -> dict[str, Any]:
         out: dict[str, Any] = {"node": self.name, "object position": self.relation.value}
@@ -77,6 +86,8 @@ class ObjectRef:
             out["ordinal"] = self.ordinal
         if self.room:
             out["room"] = True
+        if self.motion is not None:
+            out["motion"] = self.motion.value
         return out
 
 
@@ -190,7 +201,7 @@ def _parse_stage(key: str, value: Any) -> Stage:
 def _parse_node(where: str, value: Any) -> ObjectRef:
     if not isinstance(value, Mapping):
         raise InstructionError(f"{where}: a node must be an object")
-    known = set(_NODE_NAME_KEYS + _OBJECT_POSITION_KEYS + ("ordinal", "room"))
+    known = set(_NODE_NAME_KEYS + _OBJECT_POSITION_KEYS + ("ordinal", "room", "motion"))
     for k in value:
         if str(k).strip().lower() not in known:
             raise InstructionError(f"{where}: unknown key '{k}'")
@@ -208,7 +219,9 @@ def _parse_node(where: str, value: Any) -> ObjectRef:
         room = False
     if not isinstance(room, bool):
         raise InstructionError(f"{where}: 'room' must be true or false")
-    return ObjectRef(" ".join(name.strip().lower().split()), relation, ordinal, room)
+    raw_motion = value.get("motion")
+    motion = None if raw_motion is None else _enum(RoomMotion, raw_motion, f"{where}.motion")
+    return ObjectRef(" ".join(name.strip().lower().split()), relation, ordinal, room, motion)
 
 
 def _enum(kind: type[enum.Enum], raw: Any, where: str) -> Any:

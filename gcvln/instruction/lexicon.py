@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from gcvln.instruction.graph import Relation
+from gcvln.instruction.graph import Relation, RoomMotion
 
 # One step of a walking adult, in metres (a documented project choice, see docs/decomposer.md).
 STEP_LENGTH_M = 0.75
@@ -293,6 +293,26 @@ VERB_OBJECT_RELATION: dict[str, Relation] = {
     "approach": Relation.NEAR,
     "reach": Relation.NEAR,
     "face": Relation.FRONT,
+}
+
+# Whether a verb's room is gone into or out of ("exit the bedroom": out of it).
+VERB_ROOM_MOTION: dict[str, RoomMotion] = {
+    "enter": RoomMotion.ENTER,
+    "exit": RoomMotion.LEAVE,
+    "leave": RoomMotion.LEAVE,
+}
+
+# Whether a preposition's room is gone into or out of ("into the kitchen", "out of the hall").
+PREPOSITION_ROOM_MOTION: dict[tuple[str, ...], RoomMotion] = {
+    ("into",): RoomMotion.ENTER,
+    ("in", "to"): RoomMotion.ENTER,
+    ("inside",): RoomMotion.ENTER,
+    ("inside", "of"): RoomMotion.ENTER,
+    ("to",): RoomMotion.ENTER,
+    ("towards",): RoomMotion.ENTER,
+    ("toward",): RoomMotion.ENTER,
+    ("out", "of"): RoomMotion.LEAVE,
+    ("out",): RoomMotion.LEAVE,
 }
 
 # Prepositions, longest first when matched; "by" is pass after a move verb, near after a stop verb.

@@ -16,7 +16,14 @@ from dataclasses import dataclass, field
 from gcvln.errors import InstructionError
 from gcvln.instruction import lexicon as lx
 from gcvln.instruction.base import MAX_INSTRUCTION_CHARS
-from gcvln.instruction.graph import Direction, InstructionGraph, ObjectRef, Relation, Stage
+from gcvln.instruction.graph import (
+    Direction,
+    InstructionGraph,
+    ObjectRef,
+    Relation,
+    RoomMotion,
+    Stage,
+)
 
 log = logging.getLogger(__name__)
 
@@ -141,6 +148,7 @@ class _Node:
     # "arrival": where a turn happens (turn left at the X); "moving": a turn clause that moves.
     role: str = "plain"
     end: int = 0
+    motion: RoomMotion | None = None
 
 
 @dataclass
@@ -300,6 +308,8 @@ class _ClauseReader:
         self.n = len(tokens)
         self.c = _Clause(connector)
         self.rel: Relation | None = None  # relation of the current preposition or verb
+        # into or out of a room, as the current verb or preposition says ("exit", "into")
+        self.motion: RoomMotion | None = None
         self.role = "plain"
         self.last_verb: str | None = None
 
@@ -368,7 +378,7 @@ class _ClauseReader:
                 c.slight = True
             self.last_verb = base
             self.rel = Relation.FRONT if base == "face" else None
-            self.role = "plain"
+            self.motion, self.role = None, "plain"
             if nxt in ("around", "back", "uturn") or (nxt == "round" and base != "face"):
                 c.turn_around = True
                 return i + 2
@@ -378,18 +388,19 @@ class _ClauseReader:
             c.kinds.add("move")
             self.last_verb = base
             self.rel = lx.VERB_OBJECT_RELATION.get(base)
+            self.motion = lx.VERB_ROOM_MOTION.get(base)
             self.role = "plain"
             return i + 1
         if t in lx.STOP_FORMS and not (t in lx.AMBIGUOUS_VERBS and self._in_noun_context(i)):
             c.kinds.add("stop")
             self.last_verb = lx.STOP_FORMS[t]
-            self.rel, self.role = None, "plain"
+            self.rel, self.role, self.motion = None, "plain", None
             return i + 1
         if t in lx.TASK_FORMS and not (t in lx.AMBIGUOUS_VERBS and self._in_noun_context(i)):
             base = lx.TASK_FORMS[t]
             c.kinds.add("see" if base in _PERCEIVE_VERBS else "task")
             self.last_verb = base
-            self.rel, self.role = Relation.NEAR, "plain"
+            self.rel, self.role, self.motion = Relation.NEAR, "plain", None
             return i + 1
         if t in lx.FRONT_WORDS:
             if c.direction is None:
@@ -594,6 +605,7 @@ class _ClauseReader:
         elif word in lx.MOVING_PREPOSITIONS and word not in ("to", "toward", "towards"):
             c.moving_preposition = True
         self.rel, self.role = rel, role
+        self.motion = lx.PREPOSITION_ROOM_MOTION.get(tuple(self.t[i:j]))
         return j
 
     def _object(self, i: int, rel: Relation | None, role: str) -> int:
@@ -616,8 +628,11 @@ class _ClauseReader:
         name = _singular(phrase.name) if copies == 2 else phrase.name
         for _ in range(copies):
             self.c.nodes.append(
-                _Node(name, rel, phrase.ordinal, phrase.room, role=role, end=phrase.end)
-            )
+                _Node(
+                    name, rel, phrase.ordinal, phrase.room, role=role, end=phrase.end,
+                    motion=self.motion if phrase.room else None,
+                )
+            )  # fmt: skip
         return phrase.end
 
 
@@ -996,11 +1011,11 @@ def _finish(draft: _Draft) -> Stage:
                 relation = Relation.NEAR
             else:
                 weave_budget -= 1
-                nodes.append(ObjectRef(node.name, relation, node.ordinal, node.room))
+                nodes.append(ObjectRef(node.name, relation, node.ordinal, node.room, node.motion))
                 continue
         key = (node.name, relation, node.ordinal)
         if key in seen:
             continue
         seen.add(key)
-        nodes.append(ObjectRef(node.name, relation, node.ordinal, node.room))
+        nodes.append(ObjectRef(node.name, relation, node.ordinal, node.room, node.motion))
     return Stage(draft.direction, tuple(nodes), draft.distance_m, draft.turn_deg)

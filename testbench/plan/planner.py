@@ -119,7 +119,10 @@ def plan_scenario(
 
     k = build_graph_constraint(graph, cfg)
     order = sort_graph_constraint(k)
-    unseen = unlocatable_nodes(k, match, view.labels, passages_located=cfg.rooms.locate_passages)
+    unseen = unlocatable_nodes(
+        k, match, view.labels, passages_located=cfg.rooms.locate_passages,
+        left_rooms_located=cfg.rooms.segments and cfg.rooms.trust_motion,
+    )  # fmt: skip
     solver = NodeSolver(
         k, cfg, match, view, truth.footprint_radius_m, EventLog(), unseen, start_yaw_rad=yaw
     )
