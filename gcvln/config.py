@@ -243,6 +243,17 @@ class RoomsConfig:
     # With segments, unknown floor within this of where the robot stood counts as free (the
     # camera does not see the floor next to the robot; 0: off).
     stood_free_m: float = 1.6
+    # With segments, after the scan at a waypoint that entered a room, the room is checked
+    # again: when the markers now seen in its region say another room type more, the branch
+    # backs off to the room's next candidate region (False: a room once chosen stays).
+    recheck_entered: bool = True
+    # With segments, an instruction that names a room prompts the detector for the markers of
+    # every room type too, so a region is named by what stands in it, not only by what the
+    # instruction asked for (False: only the named rooms' markers).
+    prompt_every_room: bool = True
+    # A room type's markers after its first, defining one (gcvln.agent.rooms.ROOM_PRIOR) weigh
+    # this much in naming a region (1: all alike).
+    secondary_marker_weight: float = 0.6
 
 
 @dataclass(frozen=True)

@@ -308,6 +308,23 @@ class NavigationTree:
         self._solved.add(node.id)
         self._record("failed", node.level, node.node, node.id, reason=reason)
 
+    def fail_back_to(self, level: int, reason: str) -> None:
+        """The current branch is wrong from its node at `level` down (a room it entered turned
+        out to be another room): that node and the ones below it fail, and the search goes
+        on from that node's siblings."""
+        path = self.path()
+        target = next((n for n in path if n.level == level), None)
+        if target is None:
+            raise GcvlnError(f"the current branch has no node at level {level}")
+        for n in path[path.index(target) :]:
+            self._status[n.id] = Status.FAILED
+            for child in self._children[n.id]:
+                if self._status[child] is Status.UNEXPLORED:
+                    self._status[child] = Status.DROPPED
+            self._solved.add(n.id)
+        self.current = target
+        self._record("failed", target.level, target.node, target.id, reason=reason)
+
     # -- decisions ---------------------------------------------------------------------
     def next_target(self, budget_exceeded: bool = False) -> Decision:
         """The next decision; a Done is final and repeated on later calls."""

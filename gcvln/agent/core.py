@@ -129,8 +129,9 @@ class GcvlnAgent:
             left_rooms_located=rooms.segments and rooms.trust_motion,
         )  # fmt: skip
         self.perception = Perception(
-            self.config, robot, detector, self.matcher, detector_prompts(k, unlocatable)
-        )
+            self.config, robot, detector, self.matcher,
+            detector_prompts(k, unlocatable, rooms.segments and rooms.prompt_every_room),
+        )  # fmt: skip
         view = map_view or PerceptionMapView(self.perception, self.config.rooms.margin_m)
         self.node_solver = NodeSolver(
             k, self.config, self.matcher, view, robot.footprint_radius_m, self.events, unlocatable
@@ -149,6 +150,7 @@ class GcvlnAgent:
         self._done: Done | None = None
         self._instance_of: dict[int, Any] = {}  # tree branch id -> object instance id
         self._resolved: set[int] = set()  # waypoint branches already re-solved once
+        self._rooms_checked: set[int] = set()  # waypoint branches whose rooms were re-checked
         self._refinements = 0
         self.events.emit(
             "decomposed",
@@ -446,6 +448,8 @@ class GcvlnAgent:
         for _ in range(4 * len(self.order) + 8):
             if self._over_budget():
                 decision = tree.next_target(budget_exceeded=True)
+            elif self._entered_wrong_room():
+                decision = tree.next_target()
             else:
                 name = tree.current_node_to_solve()
                 if name is not None:
@@ -456,6 +460,34 @@ class GcvlnAgent:
                 continue  # an object: nothing to drive to, solve on
             return decision
         raise GcvlnError("the navigation tree made no driving decision")  # defensive
+
+    def _entered_wrong_room(self) -> bool:
+        """Once per waypoint branch reached: a room its stage entered is, by what the robot
+        sees now, another room; the branch then fails back to that room's node (its next
+        candidate region is tried). True when it did."""
+        tree = self.tree
+        assert tree is not None
+        current = tree.current
+        if not current.is_waypoint or current.id in self._rooms_checked or current.level == 0:
+            return False
+        if tree.current_node_to_solve() is None:
+            return False  # the last waypoint: its stop is placed by refinement
+        self._rooms_checked.add(current.id)
+        stage = self.k.node(current.node).stage
+        coords = tree.path_coords()
+        origin = coords[waypoint_name(stage - 1)]
+        for branch in tree.path(current):
+            node = self.k.node(branch.node) if branch.level > 0 else None
+            if node is None or node.stage != stage or node.kind is not NodeKind.OBJECT:
+                continue
+            if self.node_solver.room_contradicted(branch.node, branch.xy, origin):
+                self.events.emit(
+                    "room_rechecked", f"{branch.node}: the region entered is another room",
+                    node=branch.node, level="warning",
+                )  # fmt: skip
+                tree.fail_back_to(branch.level, "the region entered is another room")
+                return True
+        return False
 
     def _take(self, decision: Decision, pose: Pose2D, t: float) -> None:
         if isinstance(decision, Done):

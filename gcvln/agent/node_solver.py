@@ -45,7 +45,7 @@ from gcvln.agent.explore import (
 from gcvln.agent.map_view import MapView
 from gcvln.agent.room_locator import RoomLocator
 from gcvln.agent.room_segments import RegionBandTerm, Segmentation, region_band
-from gcvln.agent.rooms import is_passage, room_key, room_markers
+from gcvln.agent.rooms import ROOM_PRIOR, is_passage, room_key, room_markers
 from gcvln.config import AgentConfig
 from gcvln.errors import GcvlnError
 from gcvln.geometry.outline import Outline
@@ -136,18 +136,27 @@ def unlocatable_nodes(
     return out
 
 
-def detector_prompts(k: GraphConstraint, unlocatable: Mapping[str, str]) -> list[str]:
+def detector_prompts(
+    k: GraphConstraint, unlocatable: Mapping[str, str], every_rooms_markers: bool = False
+) -> list[str]:
     """The labels to prompt a detector with: every object K names and every room's markers,
-    but for the objects no label can name."""
+    but for the objects no label can name. every_rooms_markers: when K names a room, the
+    markers of every room type of the prior too (a region is told from the other room
+    types only by what is seen in it: a sink is the kitchen's or the bathroom's)."""
     prompts: list[str] = []
+    names_room = False
     for node in k.nodes:
         ref = node.ref
         if node.kind is not NodeKind.OBJECT or ref is None:
             continue
         if ref.room:
+            names_room = True
             prompts.extend(room_markers(ref.name))
         elif node.name not in unlocatable:
             prompts.append(ref.name)
+    if names_room and every_rooms_markers:
+        for markers in ROOM_PRIOR.values():
+            prompts.extend(m for m in markers if m not in prompts)
     return prompts
 
 
@@ -184,6 +193,8 @@ class NodeSolver:
         self.rooms = RoomLocator(config, matcher.matches)
         self._by_markers: set[str] = set()  # room nodes solved by their markers' centre
         self._stood_xy: list[XY] = []  # where the robot stood when solving (odom, m)
+        # room name -> points of regions entered as that room and found to be another one
+        self._not_the_room: dict[str, list[XY]] = {}
         self._obstacle_cache: tuple[int, ClearanceField] | None = None  # (map version, field)
         for name, why in (unlocatable or {}).items():
             self.relax(name, why)
@@ -341,9 +352,11 @@ class NodeSolver:
             return None
         start = seg.label_at(origin_xy)
         here = seg.component_at(origin_xy)  # rooms one cannot walk to (outside) are no rooms
+        rejected = {seg.label_at(p) for p in self._not_the_room.get(room, ())}
         regions = [
             r for r in self.rooms.regions_named(room, seg, objects)
             if r.label != start and (here == 0 or r.component == here)
+            and r.label not in rejected
         ]  # fmt: skip
         points = [r.interior_xy for r in regions]
         if constraints and points:
@@ -354,6 +367,29 @@ class NodeSolver:
             ranked = sorted(zip(points, ok, strict=True), key=lambda t: not t[1])
             points = [p for p, _ in ranked]
         return points[: self.config.solver.max_solutions]
+
+    def room_contradicted(self, room_node: str, room_xy: XY, origin_xy: XY) -> bool:
+        """True when the region entered as room node `room_node` (solved at room_xy, from a
+        stage that starts at origin_xy) is, by the markers seen in it now, another room type
+        (config rooms.recheck_entered): the two sinks seen from afar were the kitchen's."""
+        if not (self.config.rooms.segments and self.config.rooms.recheck_entered):
+            return False
+        node = self._node_or_none(room_node)
+        ref = None if node is None else node.ref
+        if ref is None or not ref.room or is_passage(ref.name):
+            return False
+        if room_node in self.relaxed or room_node in self._by_markers:
+            return False
+        objects = self.view.object_candidates()
+        seg = self._segmentation(objects)
+        label = seg.label_at(room_xy)
+        if label == 0 or label == seg.label_at(origin_xy):
+            return False
+        named = self.rooms.regions_named(ref.name, seg, objects, dominant_only=True)
+        if any(r.label == label for r in named):
+            return False
+        self._not_the_room.setdefault(ref.name, []).append(room_xy)
+        return True
 
     def _room_terms(
         self, name: str, constraints: tuple[BoundConstraint, ...], coords: Mapping[str, XY]

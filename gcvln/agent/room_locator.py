@@ -129,7 +129,8 @@ class RoomLocator:
         cached = self._scores_of
         if cached is not None and cached[0] is seg and cached[1] == placed:
             return cached[2]
-        weights = {room_type: marker_weights(room_type) for room_type in ROOM_PRIOR}
+        secondary = self.config.rooms.secondary_marker_weight
+        weights = {room_type: marker_weights(room_type, secondary) for room_type in ROOM_PRIOR}
         out: dict[int, dict[str, float]] = {}
         seen: set[tuple[int, str, str]] = set()
         for o in objects:

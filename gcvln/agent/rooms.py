@@ -119,12 +119,16 @@ def room_markers(name: str) -> tuple[str, ...]:
     return ROOM_PRIOR[key] if key is not None else ()
 
 
-def marker_weights(name: str) -> dict[str, float]:
+def marker_weights(name: str, secondary: float = 1.0) -> dict[str, float]:
     """Each marker of the room's type with how much it tells: 1 over the number of room types
-    that list it (a toilet says bathroom, a sink says kitchen or bathroom)."""
+    that list it (a toilet says bathroom, a sink says kitchen or bathroom), times `secondary`
+    for all but the type's first, defining marker (a bed says bedroom more than an armchair
+    says living room)."""
+    markers = room_markers(name)
     return {
-        m: 1.0 / sum(1 for markers in ROOM_PRIOR.values() if m in markers)
-        for m in room_markers(name)
+        m: (1.0 if i == 0 else secondary)
+        / sum(1 for listed in ROOM_PRIOR.values() if m in listed)
+        for i, m in enumerate(markers)
     }
 
 

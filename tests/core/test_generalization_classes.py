@@ -1,7 +1,7 @@
 """One small building per failure class of unseen scenarios, solved on its known map.
 
 Each instruction failed on `testbench plan` before the rule that fixes it (a room left through
-its door, a door 12 m down a corridor) and is reached now; the rule's config switch brings the
+its door, a room left whose markers name another room, a door 12 m down a corridor) and is reached now; the rule's config switch brings the
 old outcome back.
 """
 
@@ -31,6 +31,22 @@ world:
     - {class: plant, at: [7.6, 2.6]}
 instruction: Leave the bedroom and stop next to the plant.
 goal: {at: [6.9, 2.3], radius: 1.0}
+"""
+
+LEAVE_OFFICE = """name: leave_office
+world:
+  rooms:
+    - {name: office, min: [0, 0], max: [5, 5]}
+    - {name: hall, min: [5, 0], max: [8, 5]}
+  doors:
+    - {at: [5, 1.0], width: 1.0}
+  objects:
+    - {class: table, at: [1.5, 3.5], size: [1.4, 0.8, 0.75]}
+    - {class: chair, at: [1.5, 2.8]}
+    - {class: plant, at: [2.0, 0.4]}
+    - {class: plant, at: [7.6, 2.6]}
+instruction: Exit the office and stop next to the plant.
+goal: {at: [7.0, 2.6], radius: 1.0}
 """
 
 CORRIDOR = """name: long_corridor
@@ -66,6 +82,16 @@ def test_a_room_is_left_through_its_door(
     path = _write(tmp_path, LEAVE, "[2.5, 2.5]", 0)
     assert _plan(capsys, path)["success"]
     assert not _plan(capsys, path, "--set", "agent.params.rooms.segments=false")["success"]
+
+
+def test_a_room_left_is_the_one_the_robot_stands_in_whatever_its_markers_say(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A table and chairs say dining room, no desk says office: "exit the office" still
+    leaves the room the robot stands in (a building turned 25 degrees to the robot)."""
+    path = _write(tmp_path, LEAVE_OFFICE, "[3, 2.5]", 25)
+    assert _plan(capsys, path)["success"]
+    assert not _plan(capsys, path, "--set", "agent.params.rooms.trust_motion=false")["success"]
 
 
 def test_a_door_at_the_end_of_a_12_m_corridor_is_passed(
