@@ -179,3 +179,19 @@ def test_misuse_is_a_clear_error() -> None:
         tree.add_solutions(1, [(1, 1)])
     data = tree.to_json()
     assert [n["status"] for n in data["nodes"]] == ["visited", "unexplored"]
+
+
+def test_failing_back_to_an_object_tries_its_next_candidate_not_the_waypoints_siblings() -> None:
+    """A room entered turned out to be another room: the waypoint's siblings (A2) are in the
+    same wrong room, so the search goes on from the object's next candidate (B)."""
+    tree = _tree()
+    _solve(tree, (1, 0), (0, 1))  # A, B for o1.1
+    tree.next_target()
+    _solve(tree, (2, 0), (2, 1))  # A1, A2 for w1
+    advanced = tree.next_target()
+    assert isinstance(advanced, Advance) and advanced.drive_xy == (2, 0)
+    tree.fail_back_to(1, "the region entered is another room")
+    d = tree.next_target()
+    assert isinstance(d, Backtrack) and d.node.xy == (0, 1) and d.node.level == 1
+    with pytest.raises(GcvlnError, match="level 9"):
+        tree.fail_back_to(9, "no such level")
