@@ -1,7 +1,8 @@
-"""One small building per failure class of unseen scenarios, solved on its known map. Each
-instruction failed on `testbench plan` before the rule that fixes it (a room left through its
-door, a room left whose markers name another room, a door 12 m down a corridor) and is reached
-now; the rule's config switch brings the old outcome back.
+"""One small building per failure class of unseen scenarios, solved on its known map.
+
+Each instruction failed on `testbench plan` before the rule that fixes it (a room left through
+its door, a room left whose markers name another room, a door 12 m down a corridor) and is
+reached now; the rule's config switch brings the old outcome back.
 """
 
 from __future__ import annotations
