@@ -227,9 +227,8 @@ class RoomsConfig:
     # or behind it.
     same_room_as_object: bool = True
     # With segments, halls, corridors and foyers are located by their shape too ("walk out
-    # into the hall"); off, a passage is relaxed to type 4 as a room without markers (on
-    # changes the library's corridor run on the agent's map, a cause not yet found).
-    locate_passages: bool = False
+    # into the hall"); off, a passage is relaxed to type 4 as a room without markers.
+    locate_passages: bool = True
     # A hall or corridor is a region at most this wide (twice its largest clearance) and this
     # many times as long as wide.
     passage_max_width_m: float = 2.6

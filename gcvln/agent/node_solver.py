@@ -276,8 +276,20 @@ class NodeSolver:
                 # No other region looks like the hall: it is the space the robot is in.
                 self.relax(name, f"no other region is the {ref.name}: type 4{BY_DESIGN}")
                 return NodeSolve(name, Outcome.RELAXED, (), (origin,), (), origin, robot_xy)
+            entering = self.config.rooms.trust_motion and ref.motion is RoomMotion.ENTER
             if not sols_xy and self.view.room_extent(ref.name) is not None:
-                # An open plan: its markers stand in the start's region; solved by them.
+                # An open plan: its markers stand in the start's region; solved by them. A
+                # room the words enter is another region: explored for first, if any is left.
+                frontiers = (
+                    self.frontiers(node.stage, level, coords, origin, robot_xy, explored_xy,
+                                   found=False)
+                    if entering else []
+                )  # fmt: skip
+                if frontiers:
+                    return NodeSolve(
+                        name, Outcome.SOLVED, constraints, (), tuple(frontiers), origin,
+                        robot_xy,
+                    )  # fmt: skip
                 self._by_markers.add(name)
             else:
                 frontiers = self.frontiers(
@@ -385,6 +397,8 @@ class NodeSolver:
         label = seg.label_at(room_xy)
         if label == 0 or label == seg.label_at(origin_xy):
             return False
+        if not self.rooms.marked(label, seg, objects):
+            return False  # nothing that marks a room seen in it: no evidence either way
         named = self.rooms.regions_named(ref.name, seg, objects, dominant_only=True)
         if any(r.label == label for r in named):
             return False

@@ -111,6 +111,10 @@ class RoomLocator:
             found = [r for r in found if not rank(r)[0]]
         return found
 
+    def marked(self, label: int, seg: Segmentation, objects: Sequence[ObjectCandidate]) -> bool:
+        """True when a marker of some room type stands in region `label`."""
+        return bool(self._scores(seg, objects).get(label))
+
     def _passage_shaped(self, r: Region) -> bool:
         """Narrow and long: at most passage_max_width_m wide and passage_min_elongation times
         as long as wide (its area over its width squared)."""
