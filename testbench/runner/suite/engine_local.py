@@ -10,6 +10,9 @@ from __future__ import annotations
 
 import concurrent.futures as futures
 import multiprocessing
+import os
+import threading
+import time
 from collections.abc import Generator, Sequence
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
@@ -90,10 +93,30 @@ class LocalEngine:
                 pool.shutdown(wait=True, cancel_futures=True)
 
 
+# How often a worker checks that the suite's process is still there.
+PARENT_CHECK_S = 1.0
+
+
 def _pool(workers: int) -> futures.ProcessPoolExecutor:
     return futures.ProcessPoolExecutor(
-        max_workers=workers, mp_context=multiprocessing.get_context("spawn")
+        max_workers=workers,
+        mp_context=multiprocessing.get_context("spawn"),
+        initializer=exit_with_parent,
+        initargs=(os.getpid(),),
     )
+
+
+def exit_with_parent(parent_pid: int) -> None:
+    """Worker initializer: the worker ends itself once the suite's process is gone (killed,
+    so it could not stop its workers), instead of running its episodes on for nobody."""
+
+    def watch() -> None:
+        while True:
+            time.sleep(PARENT_CHECK_S)
+            if os.getppid() != parent_pid:
+                os._exit(3)
+
+    threading.Thread(target=watch, name="parent-watch", daemon=True).start()
 
 
 def _stop_workers(pool: futures.ProcessPoolExecutor) -> None:
