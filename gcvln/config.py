@@ -160,6 +160,14 @@ class PerceptionConfig:
     obstacle_min_height_m: float = 0.1
     min_sightings: int = 2
     detection_min_score: float = 0.3
+    # Imperfect detections (docs/method-notes.md): an instance is a landmark only when the mean
+    # of its label's landmark_score_top_k best detection scores reaches landmark_min_score (a
+    # look-alike class or a hallucination scores low every time; 0: off), and when at least
+    # landmark_min_detection_rate of the frames that had it in clear view reported it, counted
+    # as (hits + 1) / (views + 2) (a detection mapped where nothing is seen again; 0: off).
+    landmark_min_score: float = 0.5
+    landmark_score_top_k: int = 3
+    landmark_min_detection_rate: float = 0.2
     label_matcher: str = "lexical"  # lexical | embedding
 
 

@@ -9,7 +9,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from gcvln.config import AgentConfig
-from gcvln.mapping.objects import ObjectMap, ObjectMapConfig
+from gcvln.mapping.objects import LandmarkEvidence, ObjectMap, ObjectMapConfig
 from gcvln.mapping.occupancy import OccupancyConfig, OccupancyGrid
 from gcvln.mapping.projection import backproject_image
 from gcvln.types import Detection, RgbdFrame, RobotSpec
@@ -30,6 +30,11 @@ class MapConfig:
     max_depth_m: float = 20.0
     detection_min_score: float = 0.3
     min_sightings: int = 2
+    # Beyond the sightings count: the best scores and the in-view detection rate an instance
+    # needs before it is a landmark (gcvln.mapping.objects.LandmarkEvidence; 0 = off).
+    min_top_score: float = 0.0
+    score_top_k: int = 3
+    min_detection_rate: float = 0.0
 
     @classmethod
     def from_config(cls, config: AgentConfig, robot: RobotSpec, **overrides: object) -> MapConfig:
@@ -46,6 +51,9 @@ class MapConfig:
             robot_radius_m=robot.footprint_radius_m,
             detection_min_score=config.perception.detection_min_score,
             min_sightings=config.perception.min_sightings,
+            min_top_score=config.perception.landmark_min_score,
+            score_top_k=config.perception.landmark_score_top_k,
+            min_detection_rate=config.perception.landmark_min_detection_rate,
         )
         return replace(base, **overrides)  # type: ignore[arg-type]
 
@@ -56,7 +64,11 @@ class BevMap:
     def __init__(self, params: MapConfig | None = None) -> None:
         self.params = params or MapConfig()
         self.grid = OccupancyGrid(self.params.occupancy)
-        self.objects = ObjectMap(self.params.objects, self.params.min_sightings)
+        p = self.params
+        evidence = LandmarkEvidence(
+            p.min_sightings, p.min_top_score, p.score_top_k, p.min_detection_rate
+        )
+        self.objects = ObjectMap(p.objects, evidence=evidence)
         self.frames_integrated = 0
 
     def depth_stride(self, width_px: int) -> int:
@@ -82,8 +94,7 @@ class BevMap:
         cloud = image.select()
         self.grid.integrate(cloud.xyz, frame.camera_pose.position)
         self.frames_integrated += 1
-        if not detections:
-            return
+        reported: set[int] = set()
         fine = image if stride == 1 else None
         for det in detections:
             if det.score < p.detection_min_score:
@@ -109,4 +120,8 @@ class BevMap:
                          xyz[:, 1] - frame.camera_pose.position[1])  # fmt: skip
             # Floor pixels inside a loose mask are not the object; beyond range depth is poor.
             xyz = xyz[(xyz[:, 2] >= 0.02) & (d <= p.occupancy.max_range_m)]
-            self.objects.add_observation(xyz, det.label, det.score, frame.stamp_s)
+            joined = self.objects.add_observation(xyz, det.label, det.score, frame.stamp_s)
+            if joined is not None:
+                reported.add(joined.instance_id)
+        # Every frame, with detections or without, is evidence for what it had in view.
+        self.objects.note_views(frame, reported)

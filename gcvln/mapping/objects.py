@@ -1,21 +1,24 @@
 """Semantic layer: object instances fused across frames from back-projected detections.
 
 Points are voxelised (odom frame, metres); a detection joins the instance whose voxels it overlaps
-most, otherwise it starts a new one. Instances seen fewer than `min_sightings` times are kept but
-not returned by queries, so one-frame false positives do not reach the solver.
+most, otherwise it starts a new one. Every instance is kept, but queries return only those with
+enough evidence (`LandmarkEvidence`): seen at least `min_sightings` times, and, when set, with a
+strong enough best few detection scores and reported often enough when plainly in view, so
+false positives and look-alike classes of an imperfect detector do not reach the solver.
 """
 
 from __future__ import annotations
 
 import logging
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import numpy.typing as npt
 from scipy import ndimage
 
-from gcvln.types import FloatArray
+from gcvln.mapping.visibility import ViewCheck, in_clear_view
+from gcvln.types import FloatArray, RgbdFrame
 
 log = logging.getLogger(__name__)
 
@@ -53,12 +56,34 @@ class ObjectMapConfig:
     max_points_per_detection: int = 4000
 
 
+@dataclass(frozen=True)
+class LandmarkEvidence:
+    """What an instance needs before queries return it (0 turns a test off).
+
+    min_sightings: frames that reported it; min_top_score: the mean of its label's
+    `score_top_k` best detection scores (a look-alike or a hallucination scores low every
+    time, a real object scores high at least when seen well); min_detection_rate: of the frames
+    that had it in clear view, the share that reported it, with one hit and one miss as a prior
+    ((hits + 1) / (views + 2)).
+    """
+
+    min_sightings: int = 2
+    min_top_score: float = 0.0
+    score_top_k: int = 3
+    min_detection_rate: float = 0.0
+
+
+# Best scores kept per label (enough for any score_top_k a config would use).
+_TOP_SCORES_KEPT = 8
+
+
 @dataclass
 class ObjectInstance:
     """One physical object on the map, odom frame, metres.
 
     `voxels` are keys of 5 cm voxels seen on it; `label_scores` sums detector scores per label;
-    `sightings` counts frames where it was detected.
+    `sightings` counts frames where it was detected; `views` counts frames that had it in clear
+    view (gcvln.mapping.visibility) and `view_hits` those of them that reported it.
     """
 
     instance_id: int
@@ -67,6 +92,9 @@ class ObjectInstance:
     label_scores: dict[str, float] = field(default_factory=dict)
     sightings: int = 0
     last_seen_s: float = 0.0
+    views: int = 0
+    view_hits: int = 0
+    top_scores: dict[str, list[float]] = field(default_factory=dict)  # best first, per label
     _cache: dict[str, FloatArray] = field(default_factory=dict, repr=False)
     _coarse: npt.NDArray[np.int64] | None = field(default=None, repr=False)
 
@@ -132,9 +160,33 @@ class ObjectInstance:
     def in_region(self, region: Region) -> bool:
         return region.contains(self.centroid_xy)
 
+    def top_score(self, k: int, label: str | None = None) -> float:
+        """Mean of the `k` best detection scores of `label` (default: the winning label); fewer
+        when it has fewer."""
+        best = self.top_scores.get(self.label if label is None else label, [])[: max(k, 1)]
+        return float(sum(best) / len(best)) if best else 0.0
+
+    @property
+    def detection_rate(self) -> float:
+        """(hits + 1) / (views + 2) over the frames that had it in clear view."""
+        return (self.view_hits + 1.0) / (self.views + 2.0)
+
+    def has_evidence(self, need: LandmarkEvidence) -> bool:
+        """Whether it is seen often, clearly and consistently enough to count (see
+        LandmarkEvidence)."""
+        if self.sightings < need.min_sightings:
+            return False
+        if need.min_top_score > 0.0 and self.top_score(need.score_top_k) < need.min_top_score:
+            return False
+        return need.min_detection_rate <= 0.0 or self.detection_rate >= need.min_detection_rate
+
     def _add(self, keys: npt.NDArray[np.int64], label: str, score: float, stamp_s: float) -> None:
         self.voxels = np.union1d(self.voxels, keys)
         self.label_scores[label] = self.label_scores.get(label, 0.0) + score
+        best = self.top_scores.setdefault(label, [])
+        best.append(float(score))
+        best.sort(reverse=True)
+        del best[_TOP_SCORES_KEPT:]
         self.sightings += 1
         self.last_seen_s = stamp_s
         self._cache.clear()
@@ -168,14 +220,23 @@ LabelPredicate = Callable[[str], bool]
 class ObjectMap:
     """Object instances fused across frames; query them by label and region."""
 
-    def __init__(self, params: ObjectMapConfig | None = None, min_sightings: int = 2) -> None:
+    def __init__(
+        self,
+        params: ObjectMapConfig | None = None,
+        min_sightings: int = 2,
+        evidence: LandmarkEvidence | None = None,
+    ) -> None:
         self.params = params or ObjectMapConfig()
-        self.min_sightings = min_sightings
+        self.evidence = evidence or LandmarkEvidence(min_sightings)
         self._instances: dict[int, ObjectInstance] = {}
         self._next_id = 0
 
     def __len__(self) -> int:
         return len(self._instances)
+
+    @property
+    def min_sightings(self) -> int:
+        return self.evidence.min_sightings
 
     def all_instances(self) -> list[ObjectInstance]:
         """Every instance, including those not yet confirmed by enough sightings."""
@@ -250,19 +311,34 @@ class ObjectMap:
         best._add(keys, label, score, stamp_s)
         return best
 
+    def note_views(
+        self, frame: RgbdFrame, reported: set[int], check: ViewCheck | None = None
+    ) -> None:
+        """Count, for every instance in clear view of `frame`, a view, and a hit when one of the
+        frame's detections joined it (`reported`: their instance ids)."""
+        check = check or ViewCheck()
+        for inst in self._instances.values():
+            if in_clear_view(inst.points_xyz, frame, check):
+                inst.views += 1
+                if inst.instance_id in reported:
+                    inst.view_hits += 1
+
     def query(
         self,
         label: str | LabelPredicate | None = None,
         region: Region | None = None,
         min_sightings: int | None = None,
     ) -> list[ObjectInstance]:
-        """Confirmed instances whose label equals `label` (or satisfies it, when a predicate such as
+        """Confirmed instances (`self.evidence`; `min_sightings` replaces its sightings count)
+        whose label equals `label` (or satisfies it, when a predicate such as
         `lambda l: matcher.matches("couch", l)`) and whose centroid lies in `region`; most
         confident first."""
-        need = self.min_sightings if min_sightings is None else min_sightings
+        need = self.evidence
+        if min_sightings is not None:
+            need = replace(need, min_sightings=min_sightings)
         out = []
         for inst in self._instances.values():
-            if inst.sightings < need:
+            if not inst.has_evidence(need):
                 continue
             if label is not None:
                 ok = label(inst.label) if callable(label) else inst.label == label
