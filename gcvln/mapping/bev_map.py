@@ -9,6 +9,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from gcvln.config import AgentConfig
+from gcvln.mapping.mask_edges import trim_bleed
 from gcvln.mapping.objects import LandmarkEvidence, ObjectMap, ObjectMapConfig
 from gcvln.mapping.occupancy import OccupancyConfig, OccupancyGrid
 from gcvln.mapping.projection import backproject_image
@@ -35,6 +36,9 @@ class MapConfig:
     min_top_score: float = 0.0
     score_top_k: int = 3
     min_detection_rate: float = 0.0
+    # Mask pixels within this many pixels of a nearer mask pixel, and well behind it, are
+    # background the mask spilled onto (gcvln.mapping.mask_edges; 0 = every mask pixel).
+    mask_bleed_px: int = 0
 
     @classmethod
     def from_config(cls, config: AgentConfig, robot: RobotSpec, **overrides: object) -> MapConfig:
@@ -54,6 +58,7 @@ class MapConfig:
             min_top_score=config.perception.landmark_min_score,
             score_top_k=config.perception.landmark_score_top_k,
             min_detection_rate=config.perception.landmark_min_detection_rate,
+            mask_bleed_px=config.perception.mask_bleed_px,
         )
         return replace(base, **overrides)  # type: ignore[arg-type]
 
@@ -107,14 +112,15 @@ class BevMap:
                     (h, w),
                 )
                 continue
-            pixels = int(np.count_nonzero(det.mask))
+            mask = trim_bleed(det.mask, frame.depth_m, p.mask_bleed_px, box_xyxy=det.box_xyxy)
+            pixels = int(np.count_nonzero(mask))
             # Small or distant objects keep every pixel; big ones are thinned to ~max points.
             if pixels / (stride * row_stride) >= 4 * p.objects.min_points:
-                pts = image.select(det.mask, det.box_xyxy)
+                pts = image.select(mask, det.box_xyxy)
             else:
                 if fine is None:
                     fine = backproject_image(frame, 1, p.min_depth_m, p.max_depth_m)
-                pts = fine.select(det.mask, det.box_xyxy)
+                pts = fine.select(mask, det.box_xyxy)
             xyz = pts.xyz
             d = np.hypot(xyz[:, 0] - frame.camera_pose.position[0],
                          xyz[:, 1] - frame.camera_pose.position[1])  # fmt: skip

@@ -100,3 +100,26 @@ def test_clear_view_needs_range_whole_in_image_and_no_occluder() -> None:
     # Behind the wall: the wall's depth returns stand in front of it.
     hidden = sofa_pts + np.array([2.5, 0.0, 0.0])
     assert not in_clear_view(hidden, f, check)
+
+
+def test_a_mask_spilled_onto_the_wall_behind_is_trimmed_before_mapping() -> None:
+    """A plant 0.1 m in front of a wall, seen obliquely, its mask dilated by two pixels: the
+    spill lands on the wall right behind it, joins it in 3D and drags its centre along the
+    wall; trimmed, the centre stays on the plant."""
+    from scipy import ndimage
+
+    plant = Box((3.5, 0.8, 0.0), (3.9, 1.2, 1.0), 7)
+    views = [(1.0, 3.0), (1.2, 2.8), (1.4, 2.6)]
+    for trim_px in (2, 0):
+        m = BevMap(MapConfig(min_sightings=1, mask_bleed_px=trim_px))
+        for i, (x, y) in enumerate(views):
+            f = render([plant, WALL], camera_pose(x, y, 0.88, np.radians(-40.0)), INTR, stamp_s=i)
+            assert f.segmentation is not None
+            spilled = ndimage.binary_dilation(f.segmentation == 7, iterations=2)
+            m.update(f, [Detection("plant", 0.9, spilled)])
+        (inst,) = m.objects.all_instances()
+        error_m = float(np.hypot(*(inst.footprint_centre_xy - np.array([3.7, 1.0]))))
+        if trim_px:
+            assert error_m < 0.1
+        else:
+            assert error_m > 0.15
