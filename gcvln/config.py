@@ -168,11 +168,12 @@ class PerceptionConfig:
     landmark_min_score: float = 0.5
     landmark_score_top_k: int = 3
     landmark_min_detection_rate: float = 0.2
-    # A detection's mask pixels within mask_bleed_px of a nearer pixel of the same mask and
-    # well behind it are the background the mask spilled onto at the object's outline (the
-    # wall behind a plant, the room through a door): dropped before the mask is mapped
-    # (0: every mask pixel is the object).
-    mask_bleed_px: int = 2
+    # Optional (docs/method-notes.md): a detection's mask pixels within mask_bleed_px of a
+    # nearer pixel of the same mask and well behind it are the background the mask spilled
+    # onto at the object's outline (the wall behind a plant): dropped before the mask is
+    # mapped. Off by default: it also splits thin door frames into two instances, which
+    # miscounts "the second door" (0: every mask pixel is the object).
+    mask_bleed_px: int = 0
     label_matcher: str = "lexical"  # lexical | embedding
 
 
