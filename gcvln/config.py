@@ -160,6 +160,20 @@ class PerceptionConfig:
     obstacle_min_height_m: float = 0.1
     min_sightings: int = 2
     detection_min_score: float = 0.3
+    # Imperfect detections (docs/method-notes.md): an instance is a landmark only when the mean
+    # of its label's landmark_score_top_k best detection scores reaches landmark_min_score (a
+    # look-alike class or a hallucination scores low every time; 0: off), and when at least
+    # landmark_min_detection_rate of the frames that had it in clear view reported it, counted
+    # as (hits + 1) / (views + 2) (a detection mapped where nothing is seen again; 0: off).
+    landmark_min_score: float = 0.5
+    landmark_score_top_k: int = 3
+    landmark_min_detection_rate: float = 0.2
+    # Optional (docs/method-notes.md): a detection's mask pixels within mask_bleed_px of a
+    # nearer pixel of the same mask and well behind it are the background the mask spilled
+    # onto at the object's outline (the wall behind a plant): dropped before the mask is
+    # mapped. Off by default: it also splits thin door frames into two instances, which
+    # miscounts "the second door" (0: every mask pixel is the object).
+    mask_bleed_px: int = 0
     label_matcher: str = "lexical"  # lexical | embedding
 
 

@@ -9,7 +9,8 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from gcvln.config import AgentConfig
-from gcvln.mapping.objects import ObjectMap, ObjectMapConfig
+from gcvln.mapping.mask_edges import trim_bleed
+from gcvln.mapping.objects import LandmarkEvidence, ObjectMap, ObjectMapConfig
 from gcvln.mapping.occupancy import OccupancyConfig, OccupancyGrid
 from gcvln.mapping.projection import backproject_image
 from gcvln.types import Detection, RgbdFrame, RobotSpec
@@ -30,6 +31,14 @@ class MapConfig:
     max_depth_m: float = 20.0
     detection_min_score: float = 0.3
     min_sightings: int = 2
+    # Beyond the sightings count: the best scores and the in-view detection rate an instance
+    # needs before it is a landmark (gcvln.mapping.objects.LandmarkEvidence; 0 = off).
+    min_top_score: float = 0.0
+    score_top_k: int = 3
+    min_detection_rate: float = 0.0
+    # Mask pixels within this many pixels of a nearer mask pixel, and well behind it, are
+    # background the mask spilled onto (gcvln.mapping.mask_edges; 0 = every mask pixel).
+    mask_bleed_px: int = 0
 
     @classmethod
     def from_config(cls, config: AgentConfig, robot: RobotSpec, **overrides: object) -> MapConfig:
@@ -46,6 +55,10 @@ class MapConfig:
             robot_radius_m=robot.footprint_radius_m,
             detection_min_score=config.perception.detection_min_score,
             min_sightings=config.perception.min_sightings,
+            min_top_score=config.perception.landmark_min_score,
+            score_top_k=config.perception.landmark_score_top_k,
+            min_detection_rate=config.perception.landmark_min_detection_rate,
+            mask_bleed_px=config.perception.mask_bleed_px,
         )
         return replace(base, **overrides)  # type: ignore[arg-type]
 
@@ -56,7 +69,11 @@ class BevMap:
     def __init__(self, params: MapConfig | None = None) -> None:
         self.params = params or MapConfig()
         self.grid = OccupancyGrid(self.params.occupancy)
-        self.objects = ObjectMap(self.params.objects, self.params.min_sightings)
+        p = self.params
+        evidence = LandmarkEvidence(
+            p.min_sightings, p.min_top_score, p.score_top_k, p.min_detection_rate
+        )
+        self.objects = ObjectMap(p.objects, evidence=evidence)
         self.frames_integrated = 0
 
     def depth_stride(self, width_px: int) -> int:
@@ -82,8 +99,7 @@ class BevMap:
         cloud = image.select()
         self.grid.integrate(cloud.xyz, frame.camera_pose.position)
         self.frames_integrated += 1
-        if not detections:
-            return
+        reported: set[int] = set()
         fine = image if stride == 1 else None
         for det in detections:
             if det.score < p.detection_min_score:
@@ -96,17 +112,22 @@ class BevMap:
                     (h, w),
                 )
                 continue
-            pixels = int(np.count_nonzero(det.mask))
+            mask = trim_bleed(det.mask, frame.depth_m, p.mask_bleed_px, box_xyxy=det.box_xyxy)
+            pixels = int(np.count_nonzero(mask))
             # Small or distant objects keep every pixel; big ones are thinned to ~max points.
             if pixels / (stride * row_stride) >= 4 * p.objects.min_points:
-                pts = image.select(det.mask, det.box_xyxy)
+                pts = image.select(mask, det.box_xyxy)
             else:
                 if fine is None:
                     fine = backproject_image(frame, 1, p.min_depth_m, p.max_depth_m)
-                pts = fine.select(det.mask, det.box_xyxy)
+                pts = fine.select(mask, det.box_xyxy)
             xyz = pts.xyz
             d = np.hypot(xyz[:, 0] - frame.camera_pose.position[0],
                          xyz[:, 1] - frame.camera_pose.position[1])  # fmt: skip
             # Floor pixels inside a loose mask are not the object; beyond range depth is poor.
             xyz = xyz[(xyz[:, 2] >= 0.02) & (d <= p.occupancy.max_range_m)]
-            self.objects.add_observation(xyz, det.label, det.score, frame.stamp_s)
+            joined = self.objects.add_observation(xyz, det.label, det.score, frame.stamp_s)
+            if joined is not None:
+                reported.add(joined.instance_id)
+        # Every frame, with detections or without, is evidence for what it had in view.
+        self.objects.note_views(frame, reported)
