@@ -204,14 +204,21 @@ def test_plan_takes_set_overrides(tmp_path: Path, capsys: pytest.CaptureFixture[
 def test_a_room_without_a_prior_is_relaxed_quietly_and_said_once(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], caplog: pytest.LogCaptureFixture
 ) -> None:
-    """'down the hall': hall has no marker objects by design, so it is relaxed at INFO (nothing
-    for a user to change), and the plan's summary says it once, with the same reason."""
+    """'down the hall': hall has no marker objects by design. Located by its shape
+    (rooms.locate_passages), it is the region the robot walks in, so it is relaxed at INFO
+    (nothing for a user to change); not located at all, it has no prior. Either way the plan's
+    summary says it once, with the same reason."""
     import logging
 
-    with caplog.at_level(logging.INFO, logger="gcvln"):
-        assert main(["plan", str(HALL), "--out", str(tmp_path)]) == 0
-    out = capsys.readouterr().out
-    relaxed = [r for r in caplog.records if "relaxed" in r.getMessage()]
-    assert relaxed and all(r.levelno == logging.INFO for r in relaxed)
-    assert out.count("room 'hall' has no object prior") == 1
-    assert "relaxed     o1.1: room 'hall' has no object prior: type 4 (by design)" in out
+    for extra, reason in (
+        ((), "no other region is the hall"),
+        (("--set", "agent.params.rooms.locate_passages=false"), "room 'hall' has no object prior"),
+    ):
+        caplog.clear()
+        with caplog.at_level(logging.INFO, logger="gcvln"):
+            assert main(["plan", str(HALL), "--out", str(tmp_path), *extra]) == 0
+        out = capsys.readouterr().out
+        relaxed = [r for r in caplog.records if "relaxed" in r.getMessage()]
+        assert relaxed and all(r.levelno == logging.INFO for r in relaxed)
+        assert out.count(reason) == 1
+        assert f"relaxed     o1.1: {reason}: type 4 (by design)" in out
