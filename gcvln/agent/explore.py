@@ -157,6 +157,7 @@ def frontier_points(
     xy = frame.to_xy(np.stack([rows, cols], axis=-1))
     out: list[Frontier] = []
     ox, oy = origin_xy
+    rx, ry = range_from_xy if range_from_xy is not None else origin_xy
     for k in range(1, n + 1):
         sel = ids == k
         count = int(sel.sum())
@@ -174,7 +175,6 @@ def frontier_points(
             sx, sy = frame.to_xy(np.asarray(snapped))
             px, py = float(sx), float(sy)
         dist = math.hypot(px - ox, py - oy)
-        rx, ry = range_from_xy if range_from_xy is not None else origin_xy
         if math.hypot(px - rx, py - ry) > r_max_m or dist < min_distance_m:
             continue
         if any(math.hypot(px - a[0], py - a[1]) < avoid_radius_m for a in avoid_xy):

@@ -188,7 +188,7 @@ class RoomLocator:
         if label == 0 and leaving:
             # The room one leaves is not a region yet (a small room seen in pieces): the
             # stage ends just inside the region nearest to where it starts, past its doorway.
-            near = nearest_region(seg, origin_xy, cfg.leave_max_m)
+            near = seg.label_at(origin_xy, snap_m=cfg.leave_max_m)
             if near == 0:
                 return None, "stay"
             return region_band(seg, near, cfg.object_room_depth_m, cfg.leave_max_m), "leave"
@@ -203,21 +203,6 @@ class RoomLocator:
         if relation is Relation.THROUGH:
             return region_band(seg, label, -cfg.leave_max_m, -cfg.leave_min_m), "leave"
         return region_band(seg, label, 0.3, np.inf), "stay"
-
-
-def nearest_region(seg: Segmentation, xy: XY, within_m: float) -> int:
-    """The label of the region with a cell nearest to xy, at most within_m away; 0 if none."""
-    cell = seg.frame.cell_m
-    k = int(np.ceil(within_m / cell))
-    r, c = (int(v) for v in seg.frame.to_cell(np.asarray([xy], dtype=float))[0])
-    r0, c0 = max(r - k, 0), max(c - k, 0)
-    window = seg.labels[r0 : max(r + k + 1, 0), c0 : max(c + k + 1, 0)]
-    rows, cols = np.nonzero(window)
-    if rows.size == 0:
-        return 0
-    d2 = (rows + r0 - r) ** 2 + (cols + c0 - c) ** 2
-    i = int(np.argmin(d2))
-    return int(window[rows[i], cols[i]]) if d2[i] <= k * k else 0
 
 
 def _discs(grid: OccupancyGrid, centres_xy: Sequence[XY], radius_m: float) -> np.ndarray:
