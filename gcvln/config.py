@@ -110,6 +110,11 @@ class SolverConfig:
     # the bed" on the side one comes from, not round its far side). Chosen on the library
     # (docs/method-notes.md: 0.01, a bare tie-break, and 0.1 measured).
     tie_break_per_m: float = 0.1
+    # The drive it measures is the travel along the known map from the parent, not the straight
+    # line (project choice: after "go into the sitting room" the room's near side is the one
+    # behind its door, not the one behind a wall; so is the near side of the object after it).
+    # False: the straight line.
+    tie_break_along_map: bool = True
     # The last waypoint prefers open space: its objective gains this much per metre of
     # clearance from known obstacles, up to open_space_cap_m (project choice: one stops where
     # a person would stand, in front of the bookshelf rather than wedged beside it; 0: off).

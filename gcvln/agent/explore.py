@@ -83,25 +83,55 @@ def travel_within(
     max_travel_m: float,
     coarse: int = 4,
 ) -> BoolArray:
-    """Cells of `component` reached from start_xy within max_travel_m of travel through it.
-
-    Fast Marching on a grid `coarse` times coarser (a coarse cell is passable when any of its
-    cells is, so a door stays open): about 16 times cheaper, and the bound is a loose one (a
-    coarse cell's worth of slack) anyway."""
-    rows, cols = component.shape
-    pr, pc = (-rows) % coarse, (-cols) % coarse
-    padded = np.pad(component, ((0, pr), (0, pc)))
-    blocks = padded.reshape(padded.shape[0] // coarse, coarse, padded.shape[1] // coarse, coarse)
-    coarse_passable: BoolArray = np.asarray(blocks.any(axis=(1, 3)), dtype=bool)
-    cframe = GridFrame(frame.origin_xy, frame.cell_m * coarse, coarse_passable.shape)
-    cell = nearest_cell(coarse_passable, cframe, start_xy, 2.0 * cframe.cell_m)
-    if cell is None:
+    """Cells of `component` reached from start_xy within max_travel_m of travel through it
+    (see TravelField; the bound is a loose one, a coarse cell's worth of slack)."""
+    field = TravelField.from_component(frame, component, start_xy, coarse)
+    if field is None:
         return np.zeros_like(component)
-    centre = cframe.to_xy(np.asarray(cell))
-    field = arrival_field(cframe, coarse_passable, (float(centre[0]), float(centre[1])))
-    near = field.time_m <= max_travel_m + cframe.cell_m
+    near = field.time_m <= max_travel_m + field.frame.cell_m
+    rows, cols = component.shape
     fine = np.repeat(np.repeat(near, coarse, axis=0), coarse, axis=1)[:rows, :cols]
     return np.asarray(fine & component, dtype=bool)
+
+
+@dataclass(frozen=True, eq=False)
+class TravelField:
+    """Metres of travel from a start point through a passable region, on a grid `coarse` times
+    coarser than the map's (a coarse cell is passable when any of its cells is, so a door
+    stays open): Fast Marching about 16 times cheaper than on the map. Called on (N, 2)
+    map-frame points it gives their travel (inf where the start does not reach).
+
+    time_m: from the coarse cell nearest the start; start_offset_m: the start's distance to
+    that cell's centre, added when the field is called."""
+
+    frame: GridFrame
+    time_m: FloatArray
+    start_offset_m: float = 0.0
+
+    @classmethod
+    def from_component(
+        cls, frame: GridFrame, passable: BoolArray, start_xy: tuple[float, float], coarse: int = 4
+    ) -> TravelField | None:
+        """From the map-frame passable mask; None when no passable cell is near start_xy."""
+        rows, cols = passable.shape
+        pr, pc = (-rows) % coarse, (-cols) % coarse
+        padded = np.pad(passable, ((0, pr), (0, pc)))
+        shape = (padded.shape[0] // coarse, coarse, padded.shape[1] // coarse, coarse)
+        blocks = padded.reshape(shape)
+        coarse_passable: BoolArray = np.asarray(blocks.any(axis=(1, 3)), dtype=bool)
+        cframe = GridFrame(frame.origin_xy, frame.cell_m * coarse, coarse_passable.shape)
+        cell = nearest_cell(coarse_passable, cframe, start_xy, 2.0 * cframe.cell_m)
+        if cell is None:
+            return None
+        centre = cframe.to_xy(np.asarray(cell))
+        field = arrival_field(cframe, coarse_passable, (float(centre[0]), float(centre[1])))
+        offset = math.dist(start_xy, (float(centre[0]), float(centre[1])))
+        return cls(cframe, np.asarray(field.time_m, dtype=float), offset)
+
+    def __call__(self, points: npt.ArrayLike) -> FloatArray:
+        p = np.asarray(points, dtype=float).reshape(-1, 2)
+        travel = self.frame.sample(self.time_m, p, np.inf) + self.start_offset_m
+        return np.asarray(travel, dtype=float)
 
 
 @dataclass(frozen=True)

@@ -38,6 +38,7 @@ import numpy as np
 from gcvln.agent.events import EventLog
 from gcvln.agent.explore import (
     ReachableDomain,
+    TravelField,
     direction_frontiers,
     frontier_points,
     reachable_domain,
@@ -552,10 +553,24 @@ class NodeSolver:
         robot_xy: XY,
         config: AgentConfig,
     ) -> list[WaypointSolution]:
+        domain = self.domain(robot_xy, origin_xy, config)
         return solve_p1(
-            constraints, origin_xy, config, self.domain(robot_xy, origin_xy, config),
-            self.solver, config.seed + level, self._clearance(last),
+            constraints, origin_xy, config, domain, self.solver, config.seed + level,
+            self._clearance(last), self._travel(domain, origin_xy, config),
         )  # fmt: skip
+
+    def _travel(
+        self, domain: ReachableDomain, origin_xy: XY, config: AgentConfig
+    ) -> TravelField | None:
+        """Travel from origin_xy through the cells the robot's centre can go (the domain's
+        connected cells), for the shorter-drive preference; None when it is off."""
+        cfg = config.solver
+        if not (cfg.objective_shaping and cfg.tie_break_per_m > 0.0 and cfg.tie_break_along_map):
+            return None
+        passable = domain.connected if domain.connected is not None else domain.mask
+        if passable.size == 0:
+            return None
+        return TravelField.from_component(domain.frame, passable, origin_xy)
 
     def landmarks(
         self, constraints: Sequence[BoundConstraint], coords: Mapping[str, XY]

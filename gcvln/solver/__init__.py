@@ -11,7 +11,7 @@ from gcvln.solver.objects import LabelMatch, ObjectCandidate, ObjectSolution, so
 from gcvln.solver.open_space import ClearanceField, OpenSpaceTerm
 from gcvln.solver.problem import Reachable, WaypointProblem, WaypointSolution, WaypointSolver
 from gcvln.solver.raster import RandomFeasibleSolver, RasterSolver
-from gcvln.solver.shaping import shape_objective
+from gcvln.solver.shaping import TravelMetres, shape_objective
 from gcvln.solver.slsqp import SlsqpSolver
 
 SOLVERS: dict[str, Callable[[AgentConfig], WaypointSolver]] = {
@@ -54,11 +54,12 @@ def solve_waypoint(
     solver: WaypointSolver | None = None,
     rng_seed: int | None = None,
     clearance: ClearanceField | None = None,
+    travel: TravelMetres | None = None,
 ) -> list[WaypointSolution]:
     """Up to config.solver.max_solutions solutions of P1, best first; [] when infeasible. The
     objective is shaped as config says (gcvln.solver.shaping), measured from origin_xy; with a
     clearance field, open space counts (the last waypoint)."""
-    shaped = shape_objective(constraints, origin_xy, config, clearance)
+    shaped = shape_objective(constraints, origin_xy, config, clearance, travel)
     problem = waypoint_problem(shaped, origin_xy, config, reachable, rng_seed)
     return (solver or make_waypoint_solver(config)).solve(problem)
 

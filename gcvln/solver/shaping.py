@@ -19,7 +19,7 @@ config switch `objective_shaping = False` solves the paper's plain objective.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -60,22 +60,43 @@ class ScaledTerm:
         return self.inner.slack(points, radius_m)
 
 
+TravelMetres = Callable[[npt.ArrayLike], FloatArray]
+"""(N, 2) map-frame points -> (N,) metres of travel to them from the drive's start (inf where
+the start does not reach)."""
+
+
 @dataclass(frozen=True)
 class ShorterDriveTerm:
-    """rate * (reach - |v - origin|): >= 0 within `reach` of the origin, larger nearer to it."""
+    """rate * (reach - drive(v)): >= 0 within `reach` of the origin, larger nearer to it. The
+    drive is |v - origin|, or with `travel` the metres travelled to v along the map (a room's
+    near side is the one behind its door, not the one behind a wall); points the travel does
+    not reach count at `reach` (no preference)."""
 
     origin: tuple[float, float]
     reach_m: float
     rate_per_m: float
+    travel: TravelMetres | None = None
     kind: str = "tie_break"
+
+    def _drive_m(self, p: FloatArray) -> FloatArray:
+        straight = np.hypot(p[:, 0] - self.origin[0], p[:, 1] - self.origin[1])
+        if self.travel is None:
+            return np.asarray(straight, dtype=float)
+        along = np.maximum(self.travel(p), straight)  # travel is never shorter than the line
+        return np.asarray(np.where(np.isfinite(along), np.minimum(along, self.reach_m),
+                                   self.reach_m), dtype=float)  # fmt: skip
 
     def evaluate(self, points: npt.ArrayLike) -> FloatArray:
         p = np.asarray(points, dtype=float).reshape(-1, 2)
-        r = np.hypot(p[:, 0] - self.origin[0], p[:, 1] - self.origin[1])
-        return np.asarray(self.rate_per_m * (self.reach_m - r), dtype=float)
+        return np.asarray(self.rate_per_m * (self.reach_m - self._drive_m(p)), dtype=float)
 
     def gradient(self, point: npt.ArrayLike) -> FloatArray:
         p = np.asarray(point, dtype=float).reshape(2)
+        if self.travel is not None:
+            h = 0.05
+            probes = p[None, :] + np.array([(h, 0.0), (-h, 0.0), (0.0, h), (0.0, -h)])
+            v = self.evaluate(probes)
+            return np.array([(v[0] - v[1]) / (2 * h), (v[2] - v[3]) / (2 * h)])
         d = p - np.asarray(self.origin)
         r = float(np.hypot(*d))
         if r < 1e-9:
@@ -86,7 +107,10 @@ class ShorterDriveTerm:
         return None
 
     def slack(self, points: npt.ArrayLike, radius_m: float) -> FloatArray:
+        # Travel can jump at a wall: with it, a bound of the whole term's range.
         n = np.asarray(points, dtype=float).reshape(-1, 2).shape[0]
+        if self.travel is not None:
+            return np.full(n, self.rate_per_m * self.reach_m)
         return np.full(n, self.rate_per_m * radius_m)
 
 
@@ -95,10 +119,13 @@ def shape_objective(
     origin_xy: tuple[float, float],
     config: AgentConfig,
     clearance: ClearanceField | None = None,
+    travel: TravelMetres | None = None,
 ) -> tuple[BoundConstraint, ...]:
     """The constraints of one waypoint with the objective shaped as the module says; unchanged
     when config.solver.objective_shaping is off. origin_xy: where the drive starts (map frame);
-    clearance: the map's clearance field when open space should count (the last waypoint)."""
+    clearance: the map's clearance field when open space should count (the last waypoint);
+    travel: metres of travel from origin_xy along the map, for the shorter-drive preference
+    (config.solver.tie_break_along_map; None: the straight line)."""
     if not config.solver.objective_shaping:
         return tuple(constraints)
     objects_constrain = any(c.spec.role is EdgeRole.OBJECT and c.terms for c in constraints)
@@ -111,7 +138,10 @@ def shape_objective(
             terms = [ScaledTerm(t, weight) if isinstance(t, AngleTerm) else t for t in terms]
         if config.solver.tie_break_per_m > 0.0 and terms and not tie_done:
             reach = config.solver.r_max_m + 1.0  # positive on the whole r_max disc
-            terms.append(ShorterDriveTerm(origin_xy, reach, config.solver.tie_break_per_m))
+            along = travel if config.solver.tie_break_along_map else None
+            if along is not None:  # P1's domain reaches this far along the map
+                reach = max(reach, config.solver.reach_travel_factor * config.solver.r_max_m + 1.0)
+            terms.append(ShorterDriveTerm(origin_xy, reach, config.solver.tie_break_per_m, along))
             if clearance is not None and config.solver.final_open_space_per_m > 0.0:
                 terms.append(
                     OpenSpaceTerm(
@@ -125,4 +155,4 @@ def shape_objective(
     return tuple(out)
 
 
-__all__ = ["ScaledTerm", "ShorterDriveTerm", "shape_objective"]
+__all__ = ["ScaledTerm", "ShorterDriveTerm", "TravelMetres", "shape_objective"]
