@@ -127,6 +127,11 @@ class SolverConfig:
     # the paper's sets).
     object_line_of_sight: bool = True
     line_of_sight_skip_m: float = 0.15
+    # "stop in front of the TV", "wait at the foot of the bed": the stop stands beyond the face
+    # opposite the one against a wall (gcvln.solver.object_side; a plain near when the map
+    # shows no face against a wall, or when no stop beyond it is found). Project choice:
+    # the paper's near is the same all round. False: every near alike.
+    object_side: bool = True
 
 
 @dataclass(frozen=True)
@@ -241,6 +246,11 @@ class RoomsConfig:
     enter_depth_m: float = 0.6
     leave_min_m: float = 0.5
     leave_max_m: float = 2.5
+    # "Down the hall" from inside it ends in no other region deeper than along_depth_m (a room
+    # off the hall, through its side door); the bound is dropped when no waypoint meets it.
+    # False: the stage's direction alone leads.
+    along_stays_out: bool = True
+    along_depth_m: float = 0.3
     # With segments: "stop next to the bed" / "between the bed and the wardrobe" ends in the
     # region the objects stand in (at least object_room_depth_m inside it), not in a doorway
     # or behind it.

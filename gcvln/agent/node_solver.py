@@ -45,7 +45,12 @@ from gcvln.agent.explore import (
 )
 from gcvln.agent.map_view import MapView
 from gcvln.agent.room_locator import RoomLocator
-from gcvln.agent.room_segments import RegionBandTerm, Segmentation, region_band
+from gcvln.agent.room_segments import (
+    RegionBandTerm,
+    Segmentation,
+    outside_other_regions,
+    region_band,
+)
 from gcvln.agent.rooms import ROOM_PRIOR, is_passage, room_key, room_markers
 from gcvln.config import AgentConfig
 from gcvln.errors import GcvlnError
@@ -58,11 +63,30 @@ from gcvln.ports import LabelMatcher
 from gcvln.solver import ClearanceField, ObjectCandidate, make_waypoint_solver, solve_object
 from gcvln.solver import solve_waypoint as solve_p1
 from gcvln.solver.line_of_sight import add_line_of_sight
+from gcvln.solver.object_side import add_side_terms
 from gcvln.solver.objects import ObjectSolution
 from gcvln.solver.problem import WaypointSolution
 from gcvln.tree import NavigationTree
 
 log = logging.getLogger(__name__)
+
+# Bounds dropped when no waypoint meets them (the plain constraint is solved then): a named
+# side of an object, and a passage stage's "not into a room off it".
+OPTIONAL_TERM_KINDS = frozenset({"object_side", "outside_other_regions"})
+
+
+def has_optional_terms(constraints: Sequence[BoundConstraint]) -> bool:
+    return any(t.kind in OPTIONAL_TERM_KINDS for c in constraints for t in c.terms)
+
+
+def without_optional_terms(constraints: Sequence[BoundConstraint]) -> tuple[BoundConstraint, ...]:
+    """The constraints with their optional terms taken off (one left without terms goes)."""
+    out = []
+    for c in constraints:
+        kept = tuple(t for t in c.terms if t.kind not in OPTIONAL_TERM_KINDS)
+        if kept or not c.terms:
+            out.append(BoundConstraint(c.spec, kept))
+    return tuple(out)
 
 Solution = WaypointSolution | ObjectSolution | XY
 
@@ -193,6 +217,7 @@ class NodeSolver:
         self.solver = make_waypoint_solver(config)
         self.rooms = RoomLocator(config, matcher.matches)
         self._by_markers: set[str] = set()  # room nodes solved by their markers' centre
+        self._stood_in_passage: set[str] = set()  # passages relaxed: the stage starts in them
         self._stood_xy: list[XY] = []  # where the robot stood when solving (odom, m)
         # room name -> points of regions entered as that room and found to be another one
         self._not_the_room: dict[str, list[XY]] = {}
@@ -266,6 +291,7 @@ class NodeSolver:
             if sols_xy is None and is_passage(ref.name) and ref.motion is not RoomMotion.LEAVE:
                 # "Down the hall" from inside it: as a room without markers always was.
                 self.relax(name, f"the stage starts in the {ref.name}: type 4{BY_DESIGN}")
+                self._stood_in_passage.add(name)
                 return NodeSolve(name, Outcome.RELAXED, (), (origin,), (), origin, robot_xy)
             if sols_xy is None:
                 # The stage starts in the room: it stands at the stage's start (as a relaxed
@@ -423,6 +449,10 @@ class NodeSolver:
                 seg = seg or self._segmentation()
                 placed.append((self._in_objects_room(c, coords, seg), None, "keep"))
                 continue
+            if room is not None and room in self._stood_in_passage:
+                seg = seg or self._segmentation()
+                placed.append((c, self._along_start(seg, origin), "along"))
+                continue
             if room is None or room in self.relaxed or room in self._by_markers:
                 placed.append((c, None, "keep"))
                 continue
@@ -434,23 +464,26 @@ class NodeSolver:
                 seg, coords[room], origin, ref.relation, ref.name, leaving=leaving
             )
             if how == "along":
-                placed.append((BoundConstraint(c.spec.with_type(ConstraintType.ANY), ()), None,
-                               "along"))  # fmt: skip
+                placed.append((c, term, "along"))
                 continue
             placed.append((c, term, how if term is not None else "keep"))
         entering = any(how == "enter" for _, _, how in placed)
         out: list[BoundConstraint] = []
         for c, term, how in placed:
-            if how == "keep" or term is None:
+            if how == "along":
+                # Along a passage one stands in: the stage's direction leads, and the stage
+                # does not end in a room off it unless it enters one.
+                out.append(BoundConstraint(c.spec.with_type(ConstraintType.ANY), ()))
+                if term is not None and not entering:
+                    out.append(BoundConstraint(self._stay_spec(name, stage), (term,)))
+            elif how == "keep" or term is None:
                 out.append(c)
             elif how == "stay":
                 out.append(BoundConstraint(c.spec.with_type(ConstraintType.ANY), ()))
                 if not entering:
                     # As a room the stage starts in always was: relaxed, the waypoint kept
                     # inside it by a waypoint-edge bound, so the stage's direction still leads.
-                    stay = Constraint(ConstraintType.ANY, name, (waypoint_name(stage - 1),),
-                                      stage, EdgeRole.WAYPOINT)  # fmt: skip
-                    out.append(BoundConstraint(stay, (term,)))
+                    out.append(BoundConstraint(self._stay_spec(name, stage), (term,)))
             else:
                 out.append(BoundConstraint(c.spec, (term,)))
         spec = self.k.graph.stages[stage - 1]
@@ -462,6 +495,20 @@ class NodeSolver:
             out = [c for c in out if not (c.spec.ctype is ConstraintType.ANGLE
                                           and c.spec.parents == (prev,))]  # fmt: skip
         return tuple(out)
+
+    @staticmethod
+    def _stay_spec(name: str, stage: int) -> Constraint:
+        """The waypoint-edge constraint that carries a region bound on waypoint `name`."""
+        prev = waypoint_name(stage - 1)
+        return Constraint(ConstraintType.ANY, name, (prev,), stage, EdgeRole.WAYPOINT)
+
+    def _along_start(self, seg: Segmentation, origin: XY) -> RegionBandTerm | None:
+        """The bound of a stage along the passage it starts in: out of every other region."""
+        cfg = self.config.rooms
+        label = seg.label_at(origin)
+        if not cfg.along_stays_out or label == 0:
+            return None
+        return outside_other_regions(seg, label, cfg.along_depth_m)
 
     def _in_objects_room(
         self, c: BoundConstraint, coords: Mapping[str, XY], seg: Segmentation
@@ -512,6 +559,11 @@ class NodeSolver:
                 self.k, constraints, dict(coords), self.obstacle_field(), outlines,
                 self.config.solver.line_of_sight_skip_m,
             )  # fmt: skip
+        if self.config.solver.object_side:
+            grid = self.view.grid
+            constraints = add_side_terms(
+                constraints, outlines, grid.frame, grid.occupied, grid.unknown
+            )
         box = self.room_bounds.get(stage)
         if box is None:
             return constraints
@@ -534,6 +586,10 @@ class NodeSolver:
         stage's farthest landmark (`landmarks_xy`) and beyond it by landmark_margin_m: "follow
         the corridor to the door at its end" when the door is 10 m away."""
         sols = self._p1(constraints, origin_xy, level, last, robot_xy, self.config)
+        if not sols and has_optional_terms(constraints):
+            # No stop on the named side, or none along the passage: the bounds that may go.
+            constraints = without_optional_terms(constraints)
+            sols = self._p1(constraints, origin_xy, level, last, robot_xy, self.config)
         cfg = self.config.solver
         if sols or not cfg.stretch_to_landmarks or not landmarks_xy:
             return sols

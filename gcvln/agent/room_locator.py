@@ -25,6 +25,7 @@ from gcvln.agent.room_segments import (
     Region,
     RegionBandTerm,
     Segmentation,
+    outside_other_regions,
     region_band,
     segment_rooms,
 )
@@ -199,7 +200,11 @@ class RoomLocator:
         if leaving:
             return region_band(seg, label, -cfg.leave_max_m, -cfg.leave_min_m), "leave"
         if is_passage(name):
-            return None, "along"  # "down the hall": the stage's direction leads, no bound
+            # "Down the hall": the stage's direction leads; with rooms.along_stays_out, it
+            # does not end inside another region (a room off the hall).
+            if not cfg.along_stays_out:
+                return None, "along"
+            return outside_other_regions(seg, label, cfg.along_depth_m), "along"
         if relation is Relation.THROUGH:
             return region_band(seg, label, -cfg.leave_max_m, -cfg.leave_min_m), "leave"
         return region_band(seg, label, 0.3, np.inf), "stay"

@@ -274,6 +274,24 @@ class RegionBandTerm:
         return np.full(n, radius_m + 1.5 * self.frame.cell_m)
 
 
+def outside_other_regions(seg: Segmentation, label: int, depth_m: float) -> RegionBandTerm | None:
+    """A RegionBandTerm that keeps v out of every region but `label` by more than depth_m
+    (unknown space and `label` itself are free to it): "down the hall" from inside the hall
+    stays in the hall, not through a side door into a room. None when there is no other
+    region. Its kind is "outside_other_regions" (a bound that may be dropped when nothing
+    meets it)."""
+    others = (seg.labels > 0) & (seg.labels != label)
+    if not others.any():
+        return None
+    depth = ndimage.distance_transform_edt(others) * seg.frame.cell_m
+    x0, y0 = seg.frame.origin_xy
+    rows, cols = seg.labels.shape
+    box = (x0, x0 + cols * seg.frame.cell_m, y0, y0 + rows * seg.frame.cell_m)
+    return RegionBandTerm(
+        seg.frame, np.asarray(depth, dtype=float), -np.inf, depth_m, box, "outside_other_regions"
+    )
+
+
 def region_band(seg: Segmentation, label: int, lo_m: float, hi_m: float) -> RegionBandTerm:
     """The RegionBandTerm of region `label` of `seg` (its box grown by how far out it reaches)."""
     reg = seg.region(label)

@@ -328,6 +328,7 @@ def _target_constraint(
         distance_tolerance_m=config.solver.distance_tolerance_m,
         halfplane=rule.halfplane,
         from_outline=outline,
+        side=ref.side if ctype is ConstraintType.DISTANCE and not ref.room else None,
     )
 
 

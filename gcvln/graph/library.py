@@ -28,7 +28,7 @@ from gcvln.graph.terms import (
     Term,
     UpperDistanceTerm,
 )
-from gcvln.instruction.graph import Relation
+from gcvln.instruction.graph import ObjectSide, Relation
 from gcvln.types import FloatArray
 
 XY = tuple[float, float]
@@ -83,6 +83,8 @@ class Constraint:
     `bind` (project choice for near and pass), else from its centre.
     in_gap: type 6 of the last stage ("wait between the bed and the wardrobe"): the waypoint
     stands in the gap, near its middle, rather than just beyond it (project choice).
+    side: the object's own side a near stop is at ("in front of the TV"); the agent places
+    it from the map (gcvln.solver.object_side); the library's terms do not use it.
     """
 
     ctype: ConstraintType
@@ -100,6 +102,7 @@ class Constraint:
     replaced_from: ConstraintType | None = None
     from_outline: bool = False
     in_gap: bool = False
+    side: ObjectSide | None = None
 
     @property
     def edges(self) -> tuple[tuple[str, str], ...]:
@@ -148,6 +151,8 @@ class Constraint:
             out["replaced_from"] = int(self.replaced_from)
         if self.relaxed:
             out["relaxed"] = True
+        if self.side is not None:
+            out["side"] = self.side.value
         return out
 
 

@@ -55,6 +55,14 @@ class RoomMotion(str, enum.Enum):
     LEAVE = "leave"
 
 
+class ObjectSide(str, enum.Enum):
+    """Which of an object's own sides a stop by it is at: its front ("stop in front of the TV":
+    the side it faces, away from the wall it stands against) or a bed's foot."""
+
+    FRONT = "front"
+    FOOT = "foot"
+
+
 DIRECTION_ANGLE_DEG = {
     Direction.FRONT: 0.0,
     Direction.LEFT: 90.0,
@@ -79,6 +87,8 @@ class ObjectRef:
     room: bool = False
     # A room the stage goes into ("enter") or out of ("leave"), when the words say so.
     motion: RoomMotion | None = None
+    # The object's own side a stop by it is at, when the words say so.
+    side: ObjectSide | None = None
 
     def to_json(self) -> dict[str, Any]:
         out: dict[str, Any] = {"node": self.name, "object position": self.relation.value}
@@ -88,6 +98,8 @@ class ObjectRef:
             out["room"] = True
         if self.motion is not None:
             out["motion"] = self.motion.value
+        if self.side is not None:
+            out["side"] = self.side.value
         return out
 
 
@@ -201,7 +213,7 @@ def _parse_stage(key: str, value: Any) -> Stage:
 def _parse_node(where: str, value: Any) -> ObjectRef:
     if not isinstance(value, Mapping):
         raise InstructionError(f"{where}: a node must be an object")
-    known = set(_NODE_NAME_KEYS + _OBJECT_POSITION_KEYS + ("ordinal", "room", "motion"))
+    known = set(_NODE_NAME_KEYS + _OBJECT_POSITION_KEYS + ("ordinal", "room", "motion", "side"))
     for k in value:
         if str(k).strip().lower() not in known:
             raise InstructionError(f"{where}: unknown key '{k}'")
@@ -221,7 +233,10 @@ def _parse_node(where: str, value: Any) -> ObjectRef:
         raise InstructionError(f"{where}: 'room' must be true or false")
     raw_motion = value.get("motion")
     motion = None if raw_motion is None else _enum(RoomMotion, raw_motion, f"{where}.motion")
-    return ObjectRef(" ".join(name.strip().lower().split()), relation, ordinal, room, motion)
+    raw_side = value.get("side")
+    side = None if raw_side is None else _enum(ObjectSide, raw_side, f"{where}.side")
+    name = " ".join(name.strip().lower().split())
+    return ObjectRef(name, relation, ordinal, room, motion, side)
 
 
 def _enum(kind: type[enum.Enum], raw: Any, where: str) -> Any:

@@ -13,7 +13,7 @@ _TEMPLATE = """Parse navigation instructions into movement stages in JSON format
     "distance": <metres, optional>,
     "turn": <degrees, optional>,
     "connected nodes": [
-      {{"node": <object>, "object position": <position>, "ordinal": <n, optional>, "room": <true, optional>, "motion": <"enter" or "leave", optional>}},
+      {{"node": <object>, "object position": <position>, "ordinal": <n, optional>, "room": <true, optional>, "motion": <"enter" or "leave", optional>, "side": <"front" or "foot", optional>}},
       ...
     ]
   }},
@@ -27,7 +27,7 @@ The direction of a stage is the direction of the line from the start to the end 
 The key "connected nodes" means the objects involved in the current stage. Every object mentioned belongs to exactly one stage.
 Each node includes two attributes: the "node" name and its "object position", which denotes the relative position with respect to the waypoint; it must be one of "right", "left", "through", "weave", "pass", "near", "back", "front".
 "weave" means between two objects and always takes exactly two nodes ("between the two chairs" is two "chair" nodes).
-Optional keys, only when the instruction says so: "distance" is the stated distance of the stage in metres (a number; feet and steps converted, one step = 0.75 m). "turn" is the stated rotation before the stage in degrees, left positive, relative to the previous heading ("turn slightly left" is 45); "turn around" is "waypoint position": "back" without "turn". "ordinal" is the object's position in a sequence ("the second door" is 2). "room" is true when the node is a room (bedroom, kitchen, hallway, ...). "motion" of a room is "enter" when the stage goes into it ("walk into the kitchen", "go to the bedroom") and "leave" when it goes out of it ("exit the study", "get out of the bathroom").
+Optional keys, only when the instruction says so: "distance" is the stated distance of the stage in metres (a number; feet and steps converted, one step = 0.75 m). "turn" is the stated rotation before the stage in degrees, left positive, relative to the previous heading ("turn slightly left" is 45); "turn around" is "waypoint position": "back" without "turn". "ordinal" is the object's position in a sequence ("the second door" is 2). "room" is true when the node is a room (bedroom, kitchen, hallway, ...). "motion" of a room is "enter" when the stage goes into it ("walk into the kitchen", "go to the bedroom") and "leave" when it goes out of it ("exit the study", "get out of the bathroom"). "side" of a "near" object is "front" when the stop is at the object's own front ("stop in front of the TV", "wait in front of the cabinet") and "foot" at a bed's foot ("stand at the foot of the bed"); not for "in front of you".
 Reply with the JSON object only."""
 
 

@@ -20,6 +20,7 @@ from gcvln.instruction.graph import (
     Direction,
     InstructionGraph,
     ObjectRef,
+    ObjectSide,
     Relation,
     RoomMotion,
     Stage,
@@ -112,6 +113,8 @@ _PLACE_HEADS = {"area", "space", "spot", "section", "level", "floor", "corner", 
 _ING_PASSAGES = {"opening", "openings", "clearing", "crossing"}
 # "the far end of X", "the other side of X": part nouns that put the place beyond X.
 _FAR_PARTS = {"end", "side"}
+# Part nouns that name one of the object's own sides ("the foot of the bed").
+_SIDE_PARTS = {"foot": ObjectSide.FOOT, "front": ObjectSide.FRONT}
 _FAR_WORDS = {"far", "farther", "further", "farthest", "furthest", "other", "opposite"}
 _UNIT_NOT_OBJECT = set(lx.UNIT_TO_M) - {"step", "steps"}
 _PERCEIVE_VERBS = {"see", "notice", "spot", "look"}
@@ -149,6 +152,7 @@ class _Node:
     role: str = "plain"
     end: int = 0
     motion: RoomMotion | None = None
+    side: ObjectSide | None = None
 
 
 @dataclass
@@ -310,6 +314,7 @@ class _ClauseReader:
         self.rel: Relation | None = None  # relation of the current preposition or verb
         # into or out of a room, as the current verb or preposition says ("exit", "into")
         self.motion: RoomMotion | None = None
+        self.side: ObjectSide | None = None  # "in front of": the next object's own front
         self.role = "plain"
         self.last_verb: str | None = None
 
@@ -378,7 +383,7 @@ class _ClauseReader:
                 c.slight = True
             self.last_verb = base
             self.rel = Relation.FRONT if base == "face" else None
-            self.motion, self.role = None, "plain"
+            self.motion, self.role, self.side = None, "plain", None
             if nxt in ("around", "back", "uturn") or (nxt == "round" and base != "face"):
                 c.turn_around = True
                 return i + 2
@@ -389,18 +394,18 @@ class _ClauseReader:
             self.last_verb = base
             self.rel = lx.VERB_OBJECT_RELATION.get(base)
             self.motion = lx.VERB_ROOM_MOTION.get(base)
-            self.role = "plain"
+            self.role, self.side = "plain", None
             return i + 1
         if t in lx.STOP_FORMS and not (t in lx.AMBIGUOUS_VERBS and self._in_noun_context(i)):
             c.kinds.add("stop")
             self.last_verb = lx.STOP_FORMS[t]
-            self.rel, self.role, self.motion = None, "plain", None
+            self.rel, self.role, self.motion, self.side = None, "plain", None, None
             return i + 1
         if t in lx.TASK_FORMS and not (t in lx.AMBIGUOUS_VERBS and self._in_noun_context(i)):
             base = lx.TASK_FORMS[t]
             c.kinds.add("see" if base in _PERCEIVE_VERBS else "task")
             self.last_verb = base
-            self.rel, self.role, self.motion = Relation.NEAR, "plain", None
+            self.rel, self.role, self.motion, self.side = Relation.NEAR, "plain", None, None
             return i + 1
         if t in lx.FRONT_WORDS:
             if c.direction is None:
@@ -606,6 +611,7 @@ class _ClauseReader:
             c.moving_preposition = True
         self.rel, self.role = rel, role
         self.motion = lx.PREPOSITION_ROOM_MOTION.get(tuple(self.t[i:j]))
+        self.side = ObjectSide.FRONT if tuple(self.t[i:j]) == ("in", "front", "of") else None
         return j
 
     def _object(self, i: int, rel: Relation | None, role: str) -> int:
@@ -631,6 +637,8 @@ class _ClauseReader:
                 _Node(
                     name, rel, phrase.ordinal, phrase.room, role=role, end=phrase.end,
                     motion=self.motion if phrase.room else None,
+                    side=None if phrase.room or rel not in (None, Relation.NEAR)
+                    else phrase.side or self.side,
                 )
             )  # fmt: skip
         return phrase.end
@@ -646,6 +654,8 @@ class _Phrase:
     end: int
     # "the far end of the table": the place lies beyond the object, not merely near it.
     beyond: bool = False
+    # "the foot of the bed", "the front of the cabinet": the object's own side named.
+    side: ObjectSide | None = None
 
 
 def _is_content(word: str) -> bool:
@@ -669,6 +679,7 @@ def _noun_phrase(t: list[str], i: int, start_is_noun: bool = False) -> _Phrase:
     words: list[str] = []
     det_seen = False
     beyond = far_word = False
+    side: ObjectSide | None = None
     while j < n and len(words) < 6:
         w = t[j]
         nxt = t[j + 1] if j + 1 < n else ""
@@ -694,6 +705,7 @@ def _noun_phrase(t: list[str], i: int, start_is_noun: bool = False) -> _Phrase:
             if words[-1] in lx.PART_NOUNS:
                 far_word = far_word or any(w in _FAR_WORDS for w in words)
                 beyond = beyond or (words[-1] in _FAR_PARTS and far_word)
+                side = _SIDE_PARTS.get(words[-1], side)
                 words = []
                 far_word = False
                 j += 1
@@ -753,7 +765,11 @@ def _noun_phrase(t: list[str], i: int, start_is_noun: bool = False) -> _Phrase:
     head = words[-1]
     room = head in lx.ROOM_WORDS or name in lx.ROOM_WORDS or head.endswith("room")
     plural = head.endswith("s") and not head.endswith("ss") and head not in ("stairs", "glass")
-    return _Phrase(name, ordinal, count, plural, room, max(j, i + 1), beyond)
+    return _Phrase(name, ordinal, count, plural, room, max(j, i + 1), beyond, side)
+
+
+def _ref(node: _Node, relation: Relation) -> ObjectRef:
+    return ObjectRef(node.name, relation, node.ordinal, node.room, node.motion, node.side)
 
 
 def _singular(name: str) -> str:
@@ -1011,11 +1027,11 @@ def _finish(draft: _Draft) -> Stage:
                 relation = Relation.NEAR
             else:
                 weave_budget -= 1
-                nodes.append(ObjectRef(node.name, relation, node.ordinal, node.room, node.motion))
+                nodes.append(_ref(node, relation))
                 continue
         key = (node.name, relation, node.ordinal)
         if key in seen:
             continue
         seen.add(key)
-        nodes.append(ObjectRef(node.name, relation, node.ordinal, node.room, node.motion))
+        nodes.append(_ref(node, relation))
     return Stage(draft.direction, tuple(nodes), draft.distance_m, draft.turn_deg)

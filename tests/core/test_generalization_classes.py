@@ -1,8 +1,8 @@
 """One small building per failure class of unseen scenarios, solved on its known map.
 
 Each instruction failed on `testbench plan` before the rule that fixes it (a room left through
-its door, a room left whose markers name another room, a door 12 m down a corridor) and is
-reached now; the rule's config switch brings the old outcome back.
+its door, a room left whose markers name another room, a door 12 m down a corridor, a stop in
+front of a cabinet, a room entered from behind its wall) and is reached now; the rule's config switch brings the old outcome back.
 """
 
 from __future__ import annotations
@@ -64,6 +64,40 @@ goal: {at: [17.5, 3.4], radius: 1.0}
 """
 
 
+FRONT = """name: cabinet_front
+world:
+  rooms:
+    - {name: hallway, min: [0, 0], max: [6.6, 2.4]}
+    - {name: office, min: [3.4, 2.4], max: [6.6, 6.9]}
+  doors:
+    - {at: [4.8, 2.4], width: 1}
+  objects:
+    - {class: desk, at: [6.18, 5.04], yaw: 90, size: [1.5, 0.7, 0.75]}
+    - {class: chair, at: [5.53, 5.04], yaw: 270, size: [0.5, 0.5, 0.9]}
+    - {class: cabinet, at: [2.96, 2.1], yaw: 180}
+instruction: Make your way to the hall, stand in front of the cabinet.
+goal: {at: [2.96, 1.27], radius: 1.0}
+"""
+
+BEHIND_WALL = """name: sitting_room_by_its_door
+world:
+  rooms:
+    - {name: bedroom, min: [0, 0], max: [4.4, 3.0]}
+    - {name: hallway, min: [4.4, 0], max: [5.8, 14]}
+    - {name: living_room, min: [5.8, 2.6], max: [9.6, 8.4]}
+  doors:
+    - {at: [4.4, 1.7], width: 1.0}
+    - {at: [5.8, 5.7], width: 1.0}
+  objects:
+    - {class: bed, at: [1.2, 2.0], yaw: 0}
+    - {class: sofa, at: [7.7, 7.9], yaw: 180, size: [2.0, 0.9, 0.85]}
+    - {class: tv, at: [7.7, 2.95]}
+    - {class: table, at: [7.55, 5.55], size: [1.3, 0.8, 0.75]}
+instruction: head to the sitting room and wait by the table.
+goal: {at: [6.45, 5.55], radius: 1.0}
+"""
+
+
 def _write(tmp_path: Path, body: str, at: str, yaw: int) -> Path:
     path = tmp_path / "scenario.yaml"
     path.write_text(HEADER + body + ROBOT.format(at=at, yaw=yaw) + TAIL)
@@ -101,4 +135,26 @@ def test_a_door_at_the_end_of_a_12_m_corridor_is_passed(
     path = _write(tmp_path, CORRIDOR, "[1, 0.8]", 0)
     assert _plan(capsys, path)["success"]
     off = "agent.params.solver.stretch_to_landmarks=false"
+    assert not _plan(capsys, path, "--set", off)["success"]
+
+
+def test_a_stop_in_front_of_an_object_stands_before_its_front(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The cabinet's back is to the hall's wall; the robot comes from its east end, which is
+    the plain near's choice. The words name its front."""
+    path = _write(tmp_path, FRONT, "[4.57, 5.07]", 270)
+    assert _plan(capsys, path)["success"]
+    assert not _plan(capsys, path, "--set", "agent.params.solver.object_side=false")["success"]
+
+
+def test_a_room_is_entered_on_its_door_side(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The sitting room lies behind the bedroom's wall; its door is 4 m up the hallway. The
+    shorter drive measured along the map enters by the door, and the table is then
+    approached from that side."""
+    path = _write(tmp_path, BEHIND_WALL, "[3.2, 1.4]", 20)
+    assert _plan(capsys, path)["success"]
+    off = "agent.params.solver.tie_break_along_map=false"
     assert not _plan(capsys, path, "--set", off)["success"]
