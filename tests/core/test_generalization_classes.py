@@ -2,7 +2,8 @@
 
 Each instruction failed on `testbench plan` before the rule that fixes it (a room left through
 its door, a room left whose markers name another room, a door 12 m down a corridor, a stop in
-front of a cabinet, a room entered from behind its wall) and is reached now; the rule's config switch brings the old outcome back.
+front of a cabinet, a room entered from behind its wall, a door off the hall one stands in)
+and is reached now; the rule's config switch brings the old outcome back.
 """
 
 from __future__ import annotations
@@ -98,6 +99,27 @@ goal: {at: [6.45, 5.55], radius: 1.0}
 """
 
 
+DOWN_THE_HALL = """name: down_the_hall_then_the_door
+world:
+  rooms:
+    - {name: living_room, min: [0, 0], max: [4.2, 6.0]}
+    - {name: hallway, min: [4.2, 0], max: [5.4, 8.7]}
+    - {name: bathroom, min: [1.5, 6.0], max: [4.2, 8.7]}
+  doors:
+    - {at: [4.2, 2.9], width: 0.9}
+    - {at: [4.2, 7.5], width: 0.9}
+  objects:
+    - {class: sofa, at: [1.5, 5.5], yaw: 180, size: [1.8, 0.8, 0.85]}
+    - {class: table, at: [1.5, 4.3], size: [1.0, 0.5, 0.45]}
+    - {class: tv, at: [1.5, 0.3]}
+    - {class: toilet, at: [2.0, 8.3], yaw: 180}
+instruction: >-
+  Go right down the hall and take the door on the right into the living room. Once in the
+  living room, stop near the sofa.
+goal: {at: [3.0, 5.2], radius: 1.5}
+"""
+
+
 def _write(tmp_path: Path, body: str, at: str, yaw: int) -> Path:
     path = tmp_path / "scenario.yaml"
     path.write_text(HEADER + body + ROBOT.format(at=at, yaw=yaw) + TAIL)
@@ -157,4 +179,16 @@ def test_a_room_is_entered_on_its_door_side(
     path = _write(tmp_path, BEHIND_WALL, "[3.2, 1.4]", 20)
     assert _plan(capsys, path)["success"]
     off = "agent.params.solver.tie_break_along_map=false"
+    assert not _plan(capsys, path, "--set", off)["success"]
+
+
+def test_down_the_hall_one_stands_in_stays_in_the_hall(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """"Go right down the hall" from inside it: without the bound, two of the stage's three
+    waypoints lie in the living room (through its side door), where "take the door on the
+    right" has no door left to take; with it, they stay in the hall."""
+    path = _write(tmp_path, DOWN_THE_HALL, "[4.8, 4.5]", 0)
+    assert _plan(capsys, path)["success"]
+    off = "agent.params.rooms.along_stays_out=false"
     assert not _plan(capsys, path, "--set", off)["success"]
