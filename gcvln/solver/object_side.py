@@ -85,6 +85,33 @@ def gap_beyond(
     return float(np.median(gaps))
 
 
+def wall_continues(
+    face: Face,
+    outline: Outline,
+    frame: GridFrame,
+    occupied: npt.NDArray[np.bool_],
+    band_m: float,
+    past_m: float = 0.5,
+) -> bool:
+    """Whether obstacle cells run on past either end of the face, within band_m beyond its
+    line (a wall the object stands against; its outline, fitted from detections, may reach
+    into the wall, so that the space straight behind the face is unseen)."""
+    tangent = (-face.normal[1], face.normal[0])
+    along = np.arange(face.half_length_m + 0.1, face.half_length_m + past_m + 1e-9, 0.05)
+    out_m = np.arange(-0.1, band_m + 1e-9, 0.05)
+    for sign in (1.0, -1.0):
+        a, d = np.meshgrid(sign * along, out_m)
+        pts = np.stack([
+            face.centre[0] + tangent[0] * a.ravel() + face.normal[0] * d.ravel(),
+            face.centre[1] + tangent[1] * a.ravel() + face.normal[1] * d.ravel(),
+        ], 1)  # fmt: skip
+        own = outline.rectangle_distance(pts) <= frame.cell_m
+        hits = frame.sample(occupied, pts, False) & ~own
+        if hits.reshape(a.shape).any(axis=0).mean() >= 0.6:
+            return True
+    return False
+
+
 def side_face(
     outline: Outline,
     side: ObjectSide,
@@ -102,9 +129,12 @@ def side_face(
     candidates = range(4) if side is ObjectSide.FRONT else ((0, 1) if long_first else (2, 3))
     backs = []
     for i in candidates:
-        gap = gap_beyond(all_faces[i], outline, frame, occupied, unknown, wall_gap_m + 0.05)
+        face = all_faces[i]
+        gap = gap_beyond(face, outline, frame, occupied, unknown, wall_gap_m + 0.05)
+        if gap is None and wall_continues(face, outline, frame, occupied, wall_gap_m):
+            gap = wall_gap_m  # unseen behind it, and a wall runs on past its ends
         if gap is not None and gap <= wall_gap_m:
-            backs.append((-all_faces[i].half_length_m, gap, i))
+            backs.append((-face.half_length_m, gap, i))
     if not backs:
         return None
     back = min(backs)[2]
@@ -182,4 +212,5 @@ __all__ = [
     "faces",
     "gap_beyond",
     "side_face",
+    "wall_continues",
 ]
