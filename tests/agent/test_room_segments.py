@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from gcvln.agent.room_locator import RoomLocator
 from gcvln.agent.room_segments import region_band, segment_rooms, wall_angle_rad
@@ -125,7 +126,11 @@ def test_markers_name_regions_and_a_passage_is_the_corridor() -> None:
     along = locator.waypoint_term(seg, (6.0, 4.7), (1.5, 4.7), Relation.THROUGH, "corridor")
     assert leave[1] == "leave" and leave[0] is not None and leave[0].hi_m < 0.0
     assert stay[1] == "stay" and stay[0] is not None and stay[0].lo_m > 0.0
-    assert along == (None, "along")  # along a corridor, not out of it, and no bound
+    # Along a corridor, not out of it: bound only to stay out of the rooms off it.
+    term, how = along
+    assert how == "along" and term is not None and term.kind == "outside_other_regions"
+    assert term.evaluate([(6.0, 4.7), (1.5, 4.7)]) == pytest.approx([0.0, 0.0])
+    assert term.evaluate([(2.0, 2.0)])[0] < 0.0  # deep in the bedroom off the corridor
     enter = locator.waypoint_term(seg, (6.0, 2.0), start, Relation.THROUGH, "bathroom")
     assert enter[1] == "enter" and enter[0] is not None and enter[0].lo_m > 0.0
 

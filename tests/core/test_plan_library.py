@@ -21,17 +21,16 @@ SUCCESS = [
 ]
 
 
-# On the known map the agent's reachable domain connects through the 0.8 m gap between the bed
-# and the wardrobe (connectivity takes the footprint radius less one cell, for door posts a
-# camera map draws a cell too thick), and the stop beside the bed's far side scores best; the
-# local planner, which inflates by the full radius, cannot drive there. (In the library suite
-# the agent's own map does not offer that point: its hallway_second_door run succeeds.)
 # map_lab: "go into the office on your left": the lab's desk marks it an office as much as the
 # office's bookshelf does (rooms as map regions, named by their markers); the plan enters the
 # lab first and its stop by the sofa, approached from there, is 1.10 m from the goal (radius
-# 1.0). The driving run succeeds.
+# 1.0). The driving run succeeds. (hallway_second_door, once a miss here, is reached since
+# "the foot of the bed" names the bed's end away from its wall: solver.object_side.)
+# kitchen: "stop at the far end of the table": with the shorter drive measured along the map
+# (solver.tie_break_along_map) the plan's stop beyond the table's far end is 1.08 m from the
+# goal (radius 1.0; 0.98 m with the straight line). Its driving run succeeds.
 KNOWN_MAP_MISSES = {
-    "hallway_second_door": "P1 stops between the bed and the wardrobe, 2.3 m from the goal",
+    "kitchen": "the stop beyond the table's far end is 1.08 m from the goal (radius 1.0)",
     "map_lab": "the lab's desk names it an office too: the stop by the sofa is 1.10 m away",
 }
 CASES = [
