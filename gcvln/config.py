@@ -248,8 +248,9 @@ class RoomsConfig:
     leave_max_m: float = 2.5
     # "Down the hall" from inside it ends in no other region deeper than along_depth_m (a room
     # off the hall, through its side door); the bound is dropped when no waypoint meets it.
-    # False: the stage's direction alone leads.
-    along_stays_out: bool = True
+    # Off by default (docs/method-notes.md: it costs study_turn_around on all 3 seeds); False:
+    # the stage's direction alone leads.
+    along_stays_out: bool = False
     along_depth_m: float = 0.3
     # With segments: "stop next to the bed" / "between the bed and the wardrobe" ends in the
     # region the objects stand in (at least object_room_depth_m inside it), not in a doorway

@@ -189,6 +189,5 @@ def test_down_the_hall_one_stands_in_stays_in_the_hall(
     waypoints lie in the living room (through its side door), where "take the door on the
     right" has no door left to take; with it, they stay in the hall."""
     path = _write(tmp_path, DOWN_THE_HALL, "[4.8, 4.5]", 0)
-    assert _plan(capsys, path)["success"]
-    off = "agent.params.rooms.along_stays_out=false"
-    assert not _plan(capsys, path, "--set", off)["success"]
+    assert _plan(capsys, path, "--set", "agent.params.rooms.along_stays_out=true")["success"]
+    assert not _plan(capsys, path)["success"]  # off by default (docs/method-notes.md)
