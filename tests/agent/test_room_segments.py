@@ -126,8 +126,11 @@ def test_markers_name_regions_and_a_passage_is_the_corridor() -> None:
     along = locator.waypoint_term(seg, (6.0, 4.7), (1.5, 4.7), Relation.THROUGH, "corridor")
     assert leave[1] == "leave" and leave[0] is not None and leave[0].hi_m < 0.0
     assert stay[1] == "stay" and stay[0] is not None and stay[0].lo_m > 0.0
-    # Along a corridor, not out of it: bound only to stay out of the rooms off it.
-    term, how = along
+    # Along a corridor, not out of it: no bound by default; with rooms.along_stays_out, only
+    # a bound to stay out of the rooms off it.
+    assert along == (None, "along")
+    staying_out = RoomLocator(AgentConfig().with_params(along_stays_out=True), lambda a, b: a == b)
+    term, how = staying_out.waypoint_term(seg, (6.0, 4.7), (1.5, 4.7), Relation.THROUGH, "corridor")
     assert how == "along" and term is not None and term.kind == "outside_other_regions"
     assert term.evaluate([(6.0, 4.7), (1.5, 4.7)]) == pytest.approx([0.0, 0.0])
     assert term.evaluate([(2.0, 2.0)])[0] < 0.0  # deep in the bedroom off the corridor
