@@ -39,7 +39,16 @@ class Face:
     normal: XY
     centre: XY
     half_length_m: float
-    depth_m: float  # the outline's half-size along the normal
+
+    def points(self, along_m: FloatArray, out_m: FloatArray) -> FloatArray:
+        """(N, 2) map-frame points `along_m` along the face from its centre (to the left of
+        the normal) and `out_m` out beyond its line (arrays of one shape, flattened)."""
+        a, d = np.ravel(along_m), np.ravel(out_m)
+        tx, ty = -self.normal[1], self.normal[0]
+        return np.stack([
+            self.centre[0] + tx * a + self.normal[0] * d,
+            self.centre[1] + ty * a + self.normal[1] * d,
+        ], 1)  # fmt: skip
 
 
 def faces(outline: Outline) -> list[Face]:
@@ -51,7 +60,7 @@ def faces(outline: Outline) -> list[Face]:
         for sign in (1.0, -1.0):
             n = (sign * ax, sign * ay)
             centre = (outline.centre[0] + n[0] * depth, outline.centre[1] + n[1] * depth)
-            out.append(Face(n, centre, half, depth))
+            out.append(Face(n, centre, half))
     return out
 
 
@@ -66,13 +75,11 @@ def gap_beyond(
     """Free distance beyond the face (m, the median over three lines across it) to the first
     obstacle cell that is not the object's own; reach_m when none is met; None when most lines
     run into unseen space first (nothing is known of what stands there)."""
-    tangent = (-face.normal[1], face.normal[0])
     steps = np.arange(_PROBE_STEP_M, reach_m + 1e-9, _PROBE_STEP_M)
     gaps: list[float] = []
     for offset in (-0.5 * face.half_length_m, 0.0, 0.5 * face.half_length_m):
-        start = (face.centre[0] + tangent[0] * offset, face.centre[1] + tangent[1] * offset)
-        pts = np.stack([start[0] + face.normal[0] * steps, start[1] + face.normal[1] * steps], 1)
-        own = outline.rectangle_distance(pts) <= frame.cell_m
+        pts = face.points(np.full_like(steps, offset), steps)
+        own = _own(outline, frame, pts)
         occ = frame.sample(occupied, pts, False) & ~own
         unseen = frame.sample(unknown, pts, True) & ~own
         hit = int(np.argmax(occ)) if occ.any() else None
@@ -83,6 +90,11 @@ def gap_beyond(
     if len(gaps) < 2:
         return None
     return float(np.median(gaps))
+
+
+def _own(outline: Outline, frame: GridFrame, pts: FloatArray) -> npt.NDArray[np.bool_]:
+    """Points on the object itself (within a map cell of its outline): its own cells."""
+    return np.asarray(outline.rectangle_distance(pts) <= frame.cell_m, dtype=bool)
 
 
 def wall_continues(
@@ -96,17 +108,12 @@ def wall_continues(
     """Whether obstacle cells run on past either end of the face, within band_m beyond its
     line (a wall the object stands against; its outline, fitted from detections, may reach
     into the wall, so that the space straight behind the face is unseen)."""
-    tangent = (-face.normal[1], face.normal[0])
     along = np.arange(face.half_length_m + 0.1, face.half_length_m + past_m + 1e-9, 0.05)
     out_m = np.arange(-0.1, band_m + 1e-9, 0.05)
     for sign in (1.0, -1.0):
         a, d = np.meshgrid(sign * along, out_m)
-        pts = np.stack([
-            face.centre[0] + tangent[0] * a.ravel() + face.normal[0] * d.ravel(),
-            face.centre[1] + tangent[1] * a.ravel() + face.normal[1] * d.ravel(),
-        ], 1)  # fmt: skip
-        own = outline.rectangle_distance(pts) <= frame.cell_m
-        hits = frame.sample(occupied, pts, False) & ~own
+        pts = face.points(a, d)
+        hits = frame.sample(occupied, pts, False) & ~_own(outline, frame, pts)
         if hits.reshape(a.shape).any(axis=0).mean() >= 0.6:
             return True
     return False
