@@ -9,6 +9,7 @@ gcvln.solver.shaping.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,6 +19,17 @@ from scipy import ndimage
 from gcvln.geometry.grid import GridFrame
 from gcvln.graph.terms import Box
 from gcvln.types import FloatArray
+
+
+def central_difference(
+    evaluate: Callable[[FloatArray], FloatArray], point: npt.ArrayLike, step_m: float
+) -> FloatArray:
+    """The gradient of a term given by its (N, 2) -> (N,) `evaluate` at `point`, by central
+    differences of step_m along x and y (for terms sampled from a raster field)."""
+    p = np.asarray(point, dtype=float).reshape(2)
+    h = step_m
+    v = evaluate(p[None, :] + np.array([(h, 0.0), (-h, 0.0), (0.0, h), (0.0, -h)]))
+    return np.array([(v[0] - v[1]) / (2 * h), (v[2] - v[3]) / (2 * h)])
 
 
 @dataclass(frozen=True, eq=False)
@@ -56,13 +68,8 @@ class OpenSpaceTerm:
         return np.asarray(self.rate_per_m * c, dtype=float)
 
     def gradient(self, point: npt.ArrayLike) -> FloatArray:
-        # Central differences over one map cell: the field is piecewise constant per cell.
-        p = np.asarray(point, dtype=float).reshape(2)
-        h = self.clearance.frame.cell_m
-        steps = np.array([(h, 0.0), (-h, 0.0), (0.0, h), (0.0, -h)])
-        probes = p[None, :] + steps
-        v = self.evaluate(probes)
-        return np.array([(v[0] - v[1]) / (2 * h), (v[2] - v[3]) / (2 * h)])
+        # Over one map cell: the field is piecewise constant per cell.
+        return central_difference(self.evaluate, point, self.clearance.frame.cell_m)
 
     def bounds(self) -> Box | None:
         return None
@@ -74,4 +81,4 @@ class OpenSpaceTerm:
         return np.full(n, self.rate_per_m * min(step, self.cap_m))
 
 
-__all__ = ["ClearanceField", "OpenSpaceTerm"]
+__all__ = ["ClearanceField", "OpenSpaceTerm", "central_difference"]

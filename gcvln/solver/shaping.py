@@ -28,7 +28,7 @@ import numpy.typing as npt
 from gcvln.config import AgentConfig
 from gcvln.graph.library import BoundConstraint, EdgeRole
 from gcvln.graph.terms import AngleTerm, Box, Term
-from gcvln.solver.open_space import ClearanceField, OpenSpaceTerm
+from gcvln.solver.open_space import ClearanceField, OpenSpaceTerm, central_difference
 from gcvln.types import FloatArray
 
 
@@ -91,12 +91,9 @@ class ShorterDriveTerm:
         return np.asarray(self.rate_per_m * (self.reach_m - self._drive_m(p)), dtype=float)
 
     def gradient(self, point: npt.ArrayLike) -> FloatArray:
-        p = np.asarray(point, dtype=float).reshape(2)
         if self.travel is not None:
-            h = 0.05
-            probes = p[None, :] + np.array([(h, 0.0), (-h, 0.0), (0.0, h), (0.0, -h)])
-            v = self.evaluate(probes)
-            return np.array([(v[0] - v[1]) / (2 * h), (v[2] - v[3]) / (2 * h)])
+            return central_difference(self.evaluate, point, 0.05)
+        p = np.asarray(point, dtype=float).reshape(2)
         d = p - np.asarray(self.origin)
         r = float(np.hypot(*d))
         if r < 1e-9:
