@@ -131,63 +131,47 @@ def _plan(capsys: pytest.CaptureFixture[str], path: Path, *extra: str) -> dict:
     return json.loads(capsys.readouterr().out)
 
 
-def test_a_room_is_left_through_its_door(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+# (building, start, start yaw, the rule's switch, whether the rule is on by default)
+CASES = [
+    # The plant in the hall, not the one inside the bedroom the robot is told to leave.
+    pytest.param(LEAVE, "[2.5, 2.5]", 0, "rooms.segments", True, id="room_left_through_its_door"),
+    # A table and chairs say dining room, no desk says office: "exit the office" still leaves
+    # the room the robot stands in (a building turned 25 degrees to the robot).
+    pytest.param(LEAVE_OFFICE, "[3, 2.5]", 25, "rooms.trust_motion", True,
+                 id="room_left_whatever_its_markers_say"),
+    # The door is 13 m from the start, beyond r_max: the stage is stretched to reach it.
+    pytest.param(CORRIDOR, "[1, 0.8]", 0, "solver.stretch_to_landmarks", True,
+                 id="door_at_the_end_of_a_12_m_corridor"),
+    # The cabinet's back is to the hall's wall; the robot comes from its east end, which is the
+    # plain near's choice. The words name its front.
+    pytest.param(FRONT, "[4.57, 5.07]", 270, "solver.object_side", True,
+                 id="stop_before_an_objects_front"),
+    # The sitting room lies behind the bedroom's wall; its door is 4 m up the hallway. The
+    # shorter drive measured along the map enters by the door, and the table is then
+    # approached from that side.
+    pytest.param(BEHIND_WALL, "[3.2, 1.4]", 20, "solver.tie_break_along_map", True,
+                 id="room_entered_on_its_door_side"),
+    # "Go right down the hall" from inside it: without the bound, two of the stage's three
+    # waypoints lie in the living room (through its side door), where "take the door on the
+    # right" has no door left to take; with it, they stay in the hall. Off by default
+    # (docs/method-notes.md).
+    pytest.param(DOWN_THE_HALL, "[4.8, 4.5]", 0, "rooms.along_stays_out", False,
+                 id="down_the_hall_one_stands_in"),
+]
+
+
+@pytest.mark.parametrize(("body", "at", "yaw", "rule", "default_on"), CASES)
+def test_the_rule_reaches_the_goal_and_its_switch_brings_the_miss_back(
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    body: str,
+    at: str,
+    yaw: int,
+    rule: str,
+    default_on: bool,
 ) -> None:
-    """The plant in the hall, not the one inside the bedroom the robot is told to leave."""
-    path = _write(tmp_path, LEAVE, "[2.5, 2.5]", 0)
-    assert _plan(capsys, path)["success"]
-    assert not _plan(capsys, path, "--set", "agent.params.rooms.segments=false")["success"]
-
-
-def test_a_room_left_is_the_one_the_robot_stands_in_whatever_its_markers_say(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    """A table and chairs say dining room, no desk says office: "exit the office" still
-    leaves the room the robot stands in (a building turned 25 degrees to the robot)."""
-    path = _write(tmp_path, LEAVE_OFFICE, "[3, 2.5]", 25)
-    assert _plan(capsys, path)["success"]
-    assert not _plan(capsys, path, "--set", "agent.params.rooms.trust_motion=false")["success"]
-
-
-def test_a_door_at_the_end_of_a_12_m_corridor_is_passed(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    """The door is 13 m from the start, beyond r_max: the stage is stretched to reach it."""
-    path = _write(tmp_path, CORRIDOR, "[1, 0.8]", 0)
-    assert _plan(capsys, path)["success"]
-    off = "agent.params.solver.stretch_to_landmarks=false"
-    assert not _plan(capsys, path, "--set", off)["success"]
-
-
-def test_a_stop_in_front_of_an_object_stands_before_its_front(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    """The cabinet's back is to the hall's wall; the robot comes from its east end, which is
-    the plain near's choice. The words name its front."""
-    path = _write(tmp_path, FRONT, "[4.57, 5.07]", 270)
-    assert _plan(capsys, path)["success"]
-    assert not _plan(capsys, path, "--set", "agent.params.solver.object_side=false")["success"]
-
-
-def test_a_room_is_entered_on_its_door_side(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    """The sitting room lies behind the bedroom's wall; its door is 4 m up the hallway. The
-    shorter drive measured along the map enters by the door, and the table is then
-    approached from that side."""
-    path = _write(tmp_path, BEHIND_WALL, "[3.2, 1.4]", 20)
-    assert _plan(capsys, path)["success"]
-    off = "agent.params.solver.tie_break_along_map=false"
-    assert not _plan(capsys, path, "--set", off)["success"]
-
-
-def test_down_the_hall_one_stands_in_stays_in_the_hall(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    """"Go right down the hall" from inside it: without the bound, two of the stage's three
-    waypoints lie in the living room (through its side door), where "take the door on the
-    right" has no door left to take; with it, they stay in the hall."""
-    path = _write(tmp_path, DOWN_THE_HALL, "[4.8, 4.5]", 0)
-    assert _plan(capsys, path, "--set", "agent.params.rooms.along_stays_out=true")["success"]
-    assert not _plan(capsys, path)["success"]  # off by default (docs/method-notes.md)
+    path = _write(tmp_path, body, at, yaw)
+    on = () if default_on else ("--set", f"agent.params.{rule}=true")
+    off = ("--set", f"agent.params.{rule}=false") if default_on else ()
+    assert _plan(capsys, path, *on)["success"]
+    assert not _plan(capsys, path, *off)["success"]
