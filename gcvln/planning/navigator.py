@@ -19,6 +19,7 @@ from gcvln.config import NavigatorConfig
 from gcvln.mapping.occupancy import OccupancyGrid
 from gcvln.planning.fmm import FmmPlanner, Plan
 from gcvln.planning.follower import FollowerConfig, PathFollower
+from gcvln.planning.trail import DrivenTrail
 from gcvln.types import Pose2D, RobotSpec, Twist
 
 log = logging.getLogger(__name__)
@@ -72,6 +73,8 @@ class LocalNavigator:
         self._recovery: list[tuple[float, Twist]] = []  # (end time, command) phases
         self._recoveries = 0
         self._failed = False
+        self.trail = DrivenTrail()  # kept across goals: the whole run's driven ground
+        self._blocked_cache: tuple[int, int, np.ndarray] | None = None
 
     def set_goal(self, goal_xy: tuple[float, float]) -> None:
         self.goal_xy = (float(goal_xy[0]), float(goal_xy[1]))
@@ -88,9 +91,22 @@ class LocalNavigator:
         self._recovery = []
 
     # ------------------------------------------------------------------------------------------
+    def _blocked(self, grid: OccupancyGrid) -> np.ndarray:
+        """Cells the robot's centre must not enter: the inflated obstacles, less the driven
+        trail's free cells when `trail_passable` is on."""
+        blocked = grid.inflated(self.robot.footprint_radius_m)
+        if not self.params.trail_passable:
+            return blocked
+        cache = self._blocked_cache
+        if cache is not None and cache[0] == grid.version and cache[1] == len(self.trail):
+            return cache[2]
+        out = self.trail.open_cells(blocked, grid.occupied, grid.frame)
+        self._blocked_cache = (grid.version, len(self.trail), out)
+        return out
+
     def _replan(self, pose: Pose2D, grid: OccupancyGrid, stamp_s: float) -> None:
         assert self.goal_xy is not None
-        blocked = grid.inflated(self.robot.footprint_radius_m)
+        blocked = self._blocked(grid)
         self.plan = self.planner.plan(
             grid.frame, blocked, grid.unknown, (pose.x, pose.y), self.goal_xy
         )
@@ -110,7 +126,7 @@ class LocalNavigator:
             return False
         cells = grid.frame.to_cell(ahead)
         cells = cells[grid.frame.inside(cells)]
-        return bool(grid.inflated(self.robot.footprint_radius_m)[cells[:, 0], cells[:, 1]].any())
+        return bool(self._blocked(grid)[cells[:, 0], cells[:, 1]].any())
 
     def _deviation_m(self, pose: Pose2D) -> float:
         if self.plan is None:
@@ -181,6 +197,8 @@ class LocalNavigator:
             grid.mark_free_disc(
                 (pose.x, pose.y), p.clear_footprint_fraction * self.robot.footprint_radius_m
             )
+        if p.trail_passable:
+            self.trail.add((pose.x, pose.y))
 
         while self._recovery and stamp_s >= self._recovery[0][0]:
             self._recovery.pop(0)
@@ -223,7 +241,7 @@ class LocalNavigator:
                 self.follower.drive(self._recovery[0][1], stamp_s), NavStatus.RECOVERING, self.plan
             )
 
-        blocked = grid.inflated(self.robot.footprint_radius_m)
+        blocked = self._blocked(grid)
         twist = self.follower.command(
             pose, self.plan.path_xy, stamp_s, lambda a, b: _segment_clear(grid, blocked, a, b)
         )
