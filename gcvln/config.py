@@ -206,8 +206,9 @@ class NavigatorConfig:
     blocked_lookahead_m: float = 2.0
     clear_footprint_fraction: float = 0.8  # mark this much of the footprint free under the robot
     clearance_m: float = 0.3  # paths keep this far beyond the inflation when there is room
-    # Cells the robot's centre has driven over are not blocked by inflation (occupied ones stay
-    # blocked): the way back out of a squeeze stays open (gcvln.planning.trail).
+    # When the inflated map leaves the goal out of reach, plan again with the cells the robot's
+    # centre has driven over not blocked by inflation (occupied ones stay blocked), and take
+    # that plan if it gets nearer: the way back out of a squeeze (gcvln.planning.trail).
     trail_passable: bool = True
     # A cap on the linear speed below the robot's own limit (None: the robot's limit).
     max_linear_speed_m_s: float | None = None
