@@ -24,8 +24,8 @@ from gcvln.types import Pose2D, RobotSpec, Twist
 
 log = logging.getLogger(__name__)
 
-# The driven trail is planned over only when it brings the plan's end this much nearer the goal.
-_TRAIL_GAIN_M = 0.25
+# The fallback map is planned on only when it brings the plan's end this much nearer the goal.
+_FALLBACK_GAIN_M = 0.25
 
 
 class NavStatus(str, enum.Enum):
@@ -78,7 +78,7 @@ class LocalNavigator:
         self._failed = False
         self.trail = DrivenTrail()  # kept across goals: the whole run's driven ground
         self._blocked_cache: tuple[int, int, np.ndarray] | None = None
-        self._plan_on_trail = False  # the current plan was made with the trail open
+        self._on_fallback = False  # the current plan was made on the fallback map
 
     def set_goal(self, goal_xy: tuple[float, float]) -> None:
         self.goal_xy = (float(goal_xy[0]), float(goal_xy[1]))
@@ -95,39 +95,43 @@ class LocalNavigator:
         self._recovery = []
 
     # ------------------------------------------------------------------------------------------
-    def _blocked(self, grid: OccupancyGrid, with_trail: bool = False) -> np.ndarray:
-        """Cells the robot's centre must not enter: the inflated obstacles, less the driven
-        trail's free cells when `with_trail`."""
-        blocked = grid.inflated(self.robot.footprint_radius_m)
-        if not with_trail:
-            return blocked
+    def _blocked(self, grid: OccupancyGrid, fallback: bool = False) -> np.ndarray:
+        """Cells the robot's centre must not enter: the obstacles inflated by the footprint
+        radius; the fallback's (`fallback`) inflated by `squeeze_m` less, with the driven
+        trail's free cells open when `trail_passable`."""
+        radius = self.robot.footprint_radius_m
+        if not fallback:
+            return grid.inflated(radius)
         cache = self._blocked_cache
         if cache is not None and cache[0] == grid.version and cache[1] == len(self.trail):
             return cache[2]
-        out = self.trail.open_cells(blocked, grid.occupied, grid.frame)
+        out = grid.inflated(max(radius - self.params.squeeze_m, 0.0))
+        if self.params.trail_passable:
+            out = self.trail.open_cells(out, grid.occupied, grid.frame)
         self._blocked_cache = (grid.version, len(self.trail), out)
         return out
 
     def _replan(self, pose: Pose2D, grid: OccupancyGrid, stamp_s: float) -> None:
-        """Plan on the inflated map; when that leaves the goal out of reach and the driven trail
-        (`trail_passable`) brings the robot nearer it, plan with the trail open instead."""
+        """Plan on the inflated map; when that leaves the goal out of reach and the fallback
+        map (a squeeze, the driven trail) brings the robot nearer it, plan on that instead."""
         assert self.goal_xy is not None
         start = (pose.x, pose.y)
         self.plan = self.planner.plan(
             grid.frame, self._blocked(grid), grid.unknown, start, self.goal_xy
         )
-        self._plan_on_trail = False
-        if self.params.trail_passable and (self.plan is None or self.plan.snapped):
-            on_trail = self.planner.plan(
+        self._on_fallback = False
+        p = self.params
+        if (p.trail_passable or p.squeeze_m > 0.0) and (self.plan is None or self.plan.snapped):
+            other = self.planner.plan(
                 grid.frame, self._blocked(grid, True), grid.unknown, start, self.goal_xy
             )
-            if on_trail is not None and (
+            if other is not None and (
                 self.plan is None
-                or math.dist(on_trail.goal_xy, self.goal_xy)
-                < math.dist(self.plan.goal_xy, self.goal_xy) - _TRAIL_GAIN_M
+                or math.dist(other.goal_xy, self.goal_xy)
+                < math.dist(self.plan.goal_xy, self.goal_xy) - _FALLBACK_GAIN_M
             ):
-                self.plan, self._plan_on_trail = on_trail, True
-                log.debug("planning over the driven trail")
+                self.plan, self._on_fallback = other, True
+                log.debug("planning on the fallback map (squeeze, driven trail)")
         self._plan_version = grid.version
         self._plan_stamp_s = stamp_s
         self.follower.reset()
@@ -144,7 +148,7 @@ class LocalNavigator:
             return False
         cells = grid.frame.to_cell(ahead)
         cells = cells[grid.frame.inside(cells)]
-        return bool(self._blocked(grid, self._plan_on_trail)[cells[:, 0], cells[:, 1]].any())
+        return bool(self._blocked(grid, self._on_fallback)[cells[:, 0], cells[:, 1]].any())
 
     def _deviation_m(self, pose: Pose2D) -> float:
         if self.plan is None:
@@ -259,7 +263,7 @@ class LocalNavigator:
                 self.follower.drive(self._recovery[0][1], stamp_s), NavStatus.RECOVERING, self.plan
             )
 
-        blocked = self._blocked(grid, self._plan_on_trail)
+        blocked = self._blocked(grid, self._on_fallback)
         twist = self.follower.command(
             pose, self.plan.path_xy, stamp_s, lambda a, b: _segment_clear(grid, blocked, a, b)
         )
