@@ -159,11 +159,6 @@ class TreeConfig:
     # The last waypoint is re-solved this many times on arrival with its objects where the map
     # now puts them.
     final_refinements: int = 1
-    # The refinement keeps the stop where the robot stands when that place meets every
-    # constraint of the last waypoint with the objects where the map now puts them: it
-    # corrects a stop the better view shows wrong, it does not choose another one (False:
-    # drive to the refined solution whenever it lies farther than the final tolerance).
-    refine_keeps_met_stop: bool = True
 
 
 @dataclass(frozen=True)

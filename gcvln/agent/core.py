@@ -24,7 +24,7 @@ import dataclasses
 import enum
 import math
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -325,13 +325,6 @@ class GcvlnAgent:
                 fitted = instance_outline(inst)
                 if fitted is not None:
                     outlines[branch.node] = fitted
-        keep = self.config.tree.refine_keeps_met_stop
-        if keep and self._meets_all(current, coords, outlines, pose):
-            self.events.emit(
-                "refine_kept", f"{current.node}: the stop meets its constraints on the map as "
-                "it is now", node=current.node,
-            )  # fmt: skip
-            return False
         sols = self._solve_again(current, coords, outlines, pose)
         if not sols:
             return False
@@ -345,21 +338,6 @@ class GcvlnAgent:
             return False
         self._drive_to(_DriveTask(best, "refine", current.node, "stop"))
         return True
-
-    def _meets_all(
-        self,
-        current: TreeNode,
-        coords: Mapping[str, XY],
-        outlines: Mapping[str, Outline],
-        pose: Pose2D,
-    ) -> bool:
-        """Whether where the robot stands meets every constraint of waypoint `current` with
-        these parents' places and outlines (each term's slack at the point >= 0)."""
-        constraints = self.node_solver.bind_waypoint(current.node, coords, outlines)
-        if not any(c.terms for c in constraints):
-            return False
-        point = np.asarray([(float(pose.x), float(pose.y))])
-        return all(float(c.min(point)[0]) >= 0.0 for c in constraints)
 
     def _accept_here(self, pose: Pose2D) -> bool:
         """A drive to an intermediate waypoint ended short, but where the robot stands meets

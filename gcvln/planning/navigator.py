@@ -263,9 +263,7 @@ class LocalNavigator:
                 self.follower.drive(self._recovery[0][1], stamp_s), NavStatus.RECOVERING, self.plan
             )
 
-        # The chord to the lookahead point is checked on the inflated map even on the
-        # fallback, so through a squeeze the robot keeps to the path, not a cut corner.
-        blocked = self._blocked(grid)
+        blocked = self._blocked(grid, self._on_fallback)
         twist = self.follower.command(
             pose, self.plan.path_xy, stamp_s, lambda a, b: _segment_clear(grid, blocked, a, b)
         )
