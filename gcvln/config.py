@@ -206,15 +206,15 @@ class NavigatorConfig:
     blocked_lookahead_m: float = 2.0
     clear_footprint_fraction: float = 0.8  # mark this much of the footprint free under the robot
     clearance_m: float = 0.3  # paths keep this far beyond the inflation when there is room
-    # When the inflated map leaves the goal out of reach, plan again on a fallback map and take
-    # that plan if it gets nearer. On it, obstacles are inflated by squeeze_m less than the
-    # footprint radius (door posts seen from afar come out a cell too thick and seal a door
-    # the robot fits through; the solver's domain connects through them the same way), and
-    # with trail_passable the cells the robot's centre has driven over are not blocked by
-    # inflation (occupied ones stay blocked): the way back out of a squeeze
-    # (gcvln.planning.trail).
-    squeeze_m: float = 0.05
-    trail_passable: bool = True
+    # Optional, off by default (docs/method-notes.md): when the inflated map leaves the goal
+    # out of reach, plan again on a fallback map and take that plan if it gets nearer. On it,
+    # obstacles are inflated by squeeze_m less than the footprint radius (door posts seen from
+    # afar come out a cell too thick and seal a door the robot fits through; the solver's
+    # domain connects through them the same way; 0.05 is one cell), and with trail_passable
+    # the cells the robot's centre has driven over are not blocked by inflation (occupied ones
+    # stay blocked): the way back out of a squeeze (gcvln.planning.trail).
+    squeeze_m: float = 0.0
+    trail_passable: bool = False
     # A cap on the linear speed below the robot's own limit (None: the robot's limit).
     max_linear_speed_m_s: float | None = None
 
