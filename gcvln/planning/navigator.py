@@ -17,7 +17,7 @@ import numpy as np
 
 from gcvln.config import NavigatorConfig
 from gcvln.mapping.occupancy import OccupancyGrid
-from gcvln.planning.fmm import FmmPlanner, Plan
+from gcvln.planning.fmm import BoolArray, FmmPlanner, Plan
 from gcvln.planning.follower import FollowerConfig, PathFollower
 from gcvln.planning.trail import DrivenTrail
 from gcvln.types import Pose2D, RobotSpec, Twist
@@ -77,7 +77,7 @@ class LocalNavigator:
         self._recoveries = 0
         self._failed = False
         self.trail = DrivenTrail()  # kept across goals: the whole run's driven ground
-        self._blocked_cache: tuple[int, int, np.ndarray] | None = None
+        self._blocked_cache: tuple[int, int, BoolArray] | None = None
         self._on_fallback = False  # the current plan was made on the fallback map
 
     def set_goal(self, goal_xy: tuple[float, float]) -> None:
@@ -95,7 +95,7 @@ class LocalNavigator:
         self._recovery = []
 
     # ------------------------------------------------------------------------------------------
-    def _blocked(self, grid: OccupancyGrid, fallback: bool = False) -> np.ndarray:
+    def _blocked(self, grid: OccupancyGrid, fallback: bool = False) -> BoolArray:
         """Cells the robot's centre must not enter: the obstacles inflated by the footprint
         radius; the fallback's (`fallback`) inflated by `squeeze_m` less, with the driven
         trail's free cells open when `trail_passable`."""

@@ -13,11 +13,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import numpy.typing as npt
 
 from gcvln.geometry.grid import GridFrame
-
-BoolArray = npt.NDArray[np.bool_]
+from gcvln.planning.fmm import BoolArray
 
 _PLUS = np.array([(0, 0), (1, 0), (-1, 0), (0, 1), (0, -1)], dtype=np.int64)
 
