@@ -126,6 +126,11 @@ class SolverConfig:
     # by the stairs" lands in the next room and "through the door" in the room beside; False:
     # the paper's sets).
     object_line_of_sight: bool = True
+    # With rooms.segments, an instance in the region the stage's search starts in ranks before
+    # one in another region when their constraint scores tie ("go into the bedroom, then stop
+    # in front of the TV": the bedroom's TV); doors are left out, they stand between two
+    # (False: only the line of sight and the direction rank them).
+    same_room_first: bool = True
     line_of_sight_skip_m: float = 0.15
     # "stop in front of the TV", "wait at the foot of the bed": the stop stands beyond the face
     # opposite the one against a wall (gcvln.solver.object_side; a plain near when the map
@@ -206,15 +211,15 @@ class NavigatorConfig:
     blocked_lookahead_m: float = 2.0
     clear_footprint_fraction: float = 0.8  # mark this much of the footprint free under the robot
     clearance_m: float = 0.3  # paths keep this far beyond the inflation when there is room
-    # Optional, off by default (docs/method-notes.md): when the inflated map leaves the goal
-    # out of reach, plan again on a fallback map and take that plan if it gets nearer. On it,
-    # obstacles are inflated by squeeze_m less than the footprint radius (door posts seen from
-    # afar come out a cell too thick and seal a door the robot fits through; the solver's
-    # domain connects through them the same way; 0.05 is one cell), and with trail_passable
-    # the cells the robot's centre has driven over are not blocked by inflation (occupied ones
-    # stay blocked): the way back out of a squeeze (gcvln.planning.trail).
+    # When the inflated map leaves the goal out of reach, plan again on a fallback map and take
+    # that plan if it gets nearer (docs/method-notes.md). On it, with trail_passable, the cells
+    # the robot's centre has driven over are not blocked (the way back out of a squeeze, and
+    # through a door that odometry drift has drawn shut: gcvln.planning.trail), and obstacles
+    # are inflated by squeeze_m less than the footprint radius (door posts seen from afar come
+    # out a cell too thick and seal a door the robot fits through; 0.05 is one cell; off by
+    # default: the robot then squeezes into a closet the library expects it to pass by).
     squeeze_m: float = 0.0
-    trail_passable: bool = False
+    trail_passable: bool = True
     # A cap on the linear speed below the robot's own limit (None: the robot's limit).
     max_linear_speed_m_s: float | None = None
 

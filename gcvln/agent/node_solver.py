@@ -30,7 +30,7 @@ from __future__ import annotations
 import dataclasses
 import logging
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -44,7 +44,7 @@ from gcvln.agent.explore import (
     reachable_domain,
 )
 from gcvln.agent.map_view import MapView
-from gcvln.agent.room_locator import RoomLocator
+from gcvln.agent.room_locator import DOOR_WORDS, RoomLocator
 from gcvln.agent.room_segments import (
     RegionBandTerm,
     Segmentation,
@@ -355,6 +355,7 @@ class NodeSolver:
             self.matcher, travel_rad=travel,
             count_from_xy=self.k.reference_segment_start(node.stage, coords),
             sight=self.obstacle_field() if self.config.solver.object_line_of_sight else None,
+            elsewhere=self._elsewhere(ref.name, search_xy),
         )  # fmt: skip
         frontiers = self.frontiers(
             node.stage, level, coords, origin, robot_xy, explored_xy, found=bool(sols)
@@ -362,6 +363,20 @@ class NodeSolver:
         return NodeSolve(
             name, Outcome.SOLVED, constraints, tuple(sols), tuple(frontiers), origin, robot_xy
         )
+
+    def _elsewhere(self, name: str, origin_xy: XY) -> Callable[[XY], bool] | None:
+        """With solver.same_room_first and the rooms: whether a point stands in another region
+        than origin_xy ("go into the bedroom, then stop in front of the TV": the bedroom's TV,
+        not the living room's). None for doors, which stand between two regions."""
+        if not (self.config.solver.same_room_first and self.config.rooms.segments):
+            return None
+        if any(word in name.lower() for word in DOOR_WORDS):
+            return None
+        seg = self._segmentation()
+        here = seg.label_at(origin_xy)
+        if here == 0:
+            return None
+        return lambda xy: seg.label_at(xy) not in (0, here)
 
     def _segmentation(self, objects: Sequence[ObjectCandidate] | None = None) -> Segmentation:
         """The map's rooms (from `objects`, default the view's candidates now)."""

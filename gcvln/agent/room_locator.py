@@ -37,7 +37,7 @@ from gcvln.instruction.graph import Relation
 from gcvln.mapping.occupancy import OccupancyGrid
 from gcvln.solver.objects import ObjectCandidate
 
-_DOOR_WORDS = ("door",)
+DOOR_WORDS = ("door",)
 
 
 class RoomLocator:
@@ -228,7 +228,7 @@ def _discs(grid: OccupancyGrid, centres_xy: Sequence[XY], radius_m: float) -> np
 
 
 def _is_door(label: str) -> bool:
-    return any(w in label.lower() for w in _DOOR_WORDS)
+    return any(w in label.lower() for w in DOOR_WORDS)
 
 
 def _outline_cells(grid: OccupancyGrid, objects: Sequence[ObjectCandidate]) -> np.ndarray:

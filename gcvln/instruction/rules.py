@@ -155,6 +155,12 @@ class _Node:
     side: ObjectSide | None = None
 
 
+# Words between a turn verb and "around" that keep it a turn around.
+_TURN_AROUND_FILLERS = frozenset(
+    {"all", "the", "way", "yourself", "completely", "fully", "totally"}
+)
+
+
 @dataclass
 class _Clause:
     connector: str
@@ -387,6 +393,12 @@ class _ClauseReader:
             if nxt in ("around", "back", "uturn") or (nxt == "round" and base != "face"):
                 c.turn_around = True
                 return i + 2
+            j = i + 1
+            while j < i + 5 and self.at(j) in _TURN_AROUND_FILLERS:
+                j += 1  # "turn all the way around", "turn yourself completely round"
+            if j > i + 1 and self.at(j) in ("around", "round"):
+                c.turn_around = True
+                return j + 1
             return i + 1
         if t in lx.MOVE_FORMS and not (t in lx.AMBIGUOUS_VERBS and self._in_noun_context(i)):
             base = lx.MOVE_FORMS[t]

@@ -107,7 +107,7 @@ class LocalNavigator:
             return cache[2]
         out = grid.inflated(max(radius - self.params.squeeze_m, 0.0))
         if self.params.trail_passable:
-            out = self.trail.open_cells(out, grid.occupied, grid.frame)
+            out = self.trail.open_cells(out, grid.frame)
         self._blocked_cache = (grid.version, len(self.trail), out)
         return out
 

@@ -4,8 +4,9 @@ Odom frame, metres. The planner inflates every occupied cell by the footprint ra
 robot has squeezed past a door leaf or touched a chair, the inflated obstacles around it can
 close into a pocket that holds its own cell and nothing else, and every goal then ends
 "unreachable" where it stands. The robot fitted where its centre has been, so those cells (and
-their 4-neighbours, which keep a diagonal step 4-connected) are not blocked by inflation. A cell
-the map holds occupied stays blocked.
+their 4-neighbours, which keep a diagonal step 4-connected) are not blocked, even where the map
+now holds them occupied: under odometry drift a wall seen again from the far side of a door is
+drawn across the doorway the robot drove through, and that copy would seal the way back.
 """
 
 from __future__ import annotations
@@ -44,14 +45,13 @@ class DrivenTrail:
             t = k / steps
             self._xy.append((last[0] + t * (xy[0] - last[0]), last[1] + t * (xy[1] - last[1])))
 
-    def open_cells(self, blocked: BoolArray, occupied: BoolArray, frame: GridFrame) -> BoolArray:
-        """`blocked` with the trail's cells and their 4-neighbours opened where not occupied."""
+    def open_cells(self, blocked: BoolArray, frame: GridFrame) -> BoolArray:
+        """`blocked` with the trail's cells and their 4-neighbours opened."""
         if not self._xy:
             return blocked
         cells = frame.to_cell(np.asarray(self._xy, dtype=float)).astype(np.int64)
         cells = (cells[:, None, :] + _PLUS[None, :, :]).reshape(-1, 2)
         cells = cells[frame.inside(cells)]
         out = blocked.copy()
-        rows, cols = cells[:, 0], cells[:, 1]
-        out[rows, cols] = occupied[rows, cols]
+        out[cells[:, 0], cells[:, 1]] = False
         return out

@@ -3,7 +3,8 @@
 No objective (paper): candidates are filtered by label, by distance from the stage's start
 (r_max, as waypoints, to the candidate's outline when it has one) and by min(c) >= 0 for every
 constraint from the node's parents, then ordered by constraint score (sum of sum(c)), by
-whether a known obstacle hides them from the search origin (given the map), agreement with
+whether they stand in another room than the search origin (given the rooms), whether a known
+obstacle hides them from the search origin (given the map), agreement with
 the stage's direction (what ranks the type 4 searches of near/pass/weave objects; the
 direction of travel when the stage's is unknown), detection confidence and sightings.
 An ordinal ("the second door") sorts the node's candidates (label, before the constraints) by
@@ -102,6 +103,7 @@ def solve_object(
     travel_rad: float | None = None,
     count_from_xy: XY | None = None,
     sight: ClearanceField | None = None,
+    elsewhere: Callable[[XY], bool] | None = None,
 ) -> list[ObjectSolution]:
     """Up to config.solver.max_solutions object solutions, best first; [] when none qualifies.
 
@@ -112,7 +114,9 @@ def solve_object(
     direction_rad as before; count_from_xy: where that travel began (ordinals count only
     candidates ahead of it), None for no such bound; sight: the map's clearance field, when
     given candidates in sight of origin_xy rank before those behind a known obstacle (after
-    the constraint score: the bed in this room before the one through the wall).
+    the constraint score: the bed in this room before the one through the wall); elsewhere:
+    whether a candidate stands in another room than origin_xy, when given those in its room
+    rank before the others (after the score, before sight).
     """
     match = _as_match(matcher)
     pool = [c for c in candidates if match(name, c.label)]
@@ -135,10 +139,12 @@ def solve_object(
         alignment = np.zeros(len(pool))
     keep = np.flatnonzero(ok)
     hidden = _hidden(pool, origin_xy, sight)
+    away = [elsewhere(c.xy) if elsewhere is not None else False for c in pool]
     ranked = sorted(
         keep.tolist(),
         key=lambda i: (
             -score[i],
+            away[i],
             hidden[i],
             -alignment[i],
             -pool[i].confidence,

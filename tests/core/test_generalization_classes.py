@@ -2,7 +2,8 @@
 
 Each instruction failed on `testbench plan` before the rule that fixes it (a room left through
 its door, a room left whose markers name another room, a door 12 m down a corridor, a stop in
-front of a cabinet, a room entered from behind its wall, a door off the hall one stands in)
+front of a cabinet, a room entered from behind its wall, a door off the hall one stands in,
+the TV of the room just entered)
 and is reached now; the rule's config switch brings the old outcome back.
 """
 
@@ -119,6 +120,23 @@ instruction: >-
 goal: {at: [3.0, 5.2], radius: 1.5}
 """
 
+ROOM_ENTERED = """name: the_tv_of_the_room_entered
+world:
+  rooms:
+    - {name: living_room, min: [0, 0], max: [5.8, 7.2]}
+    - {name: bedroom, min: [2.7, 7.2], max: [5.8, 11.4]}
+  doors:
+    - {at: [3.55, 7.2], width: 0.9}
+  objects:
+    - {class: sofa, at: [0.52, 5.35], yaw: 270, size: [1.8, 0.9, 0.85]}
+    - {class: tv, at: [5.5, 5.35], yaw: 90, size: [1.4, 0.45, 1.2]}
+    - {class: bed, at: [5.01, 8.27], yaw: 90, size: [2, 1.4, 0.55]}
+    - {class: cabinet, at: [3.07, 9.71], yaw: 270, size: [1.4, 0.6, 2]}
+    - {class: tv, at: [5.5, 10.5], yaw: 90}
+instruction: Go into the bedroom, then stop right in front of the TV.
+goal: {at: [4.68, 10.5], radius: 1.0}
+"""
+
 
 def _write(tmp_path: Path, body: str, at: str, yaw: int) -> Path:
     path = tmp_path / "scenario.yaml"
@@ -157,6 +175,10 @@ CASES = [
     # (docs/method-notes.md).
     pytest.param(DOWN_THE_HALL, "[4.8, 4.5]", 0, "rooms.along_stays_out", False,
                  id="down_the_hall_one_stands_in"),
+    # Two TVs 3 m from the bedroom's door, one on each side; the bed hides the bedroom's from
+    # the door, so the line of sight alone ranks the living room's first.
+    pytest.param(ROOM_ENTERED, "[3.34, 4.24]", 100, "solver.same_room_first", True,
+                 id="the_instance_in_the_room_entered"),
 ]
 
 

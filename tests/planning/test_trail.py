@@ -40,16 +40,16 @@ def test_a_door_as_wide_as_the_footprint_is_planned_through_on_the_squeeze(
     assert out.plan.snapped is (not through)
 
 
-def test_a_diagonal_trail_is_one_four_connected_strip_and_occupied_cells_stay_blocked() -> None:
+def test_a_diagonal_trail_is_one_four_connected_strip_over_cells_now_held_occupied() -> None:
     frame = GridFrame((0.0, 0.0), 0.05, (40, 40))
     trail = DrivenTrail()
     trail.add((0.3, 0.3))
     trail.add((1.5, 1.5))  # one long step: filled at the spacing
     assert len(trail) > 40
-    occupied = np.zeros(frame.shape, dtype=bool)
-    occupied[20, 20] = True  # on the diagonal
-    opened = trail.open_cells(np.ones(frame.shape, dtype=bool), occupied, frame)
-    assert opened[20, 20]
+    blocked = np.ones(frame.shape, dtype=bool)  # inflated or occupied, the trail opens it
+    opened = trail.open_cells(blocked, frame)
+    assert not opened[20, 20]  # on the diagonal
+    assert opened[5, 30]  # off the trail
     passable = ~opened
     start, end = tuple(frame.to_cell((0.3, 0.3))), tuple(frame.to_cell((0.7, 0.7)))
     assert reachable_component(passable, start, eight=False)[end]
