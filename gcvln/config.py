@@ -275,6 +275,10 @@ class RoomsConfig:
     locate_passages: bool = True
     # A hall or corridor is a region at most this wide (twice its largest clearance) and this
     # many times as long as wide.
+    # With locate_passages, a foyer, lobby or entrance hall is sought among the regions no
+    # defining marker of a room type stands in, room-shaped ones before narrow ones (False:
+    # as a corridor: unmarked regions, narrowest first).
+    entry_rooms_by_shape: bool = True
     passage_max_width_m: float = 2.6
     passage_min_elongation: float = 2.5
     object_room_depth_m: float = 0.3

@@ -29,7 +29,7 @@ from gcvln.agent.room_segments import (
     region_band,
     segment_rooms,
 )
-from gcvln.agent.rooms import ROOM_PRIOR, is_passage, marker_weights, room_key
+from gcvln.agent.rooms import ROOM_PRIOR, is_entry, is_passage, marker_weights, room_key
 from gcvln.config import AgentConfig
 from gcvln.geometry.outline import Outline
 from gcvln.graph.library import XY
@@ -90,6 +90,16 @@ class RoomLocator:
         more than any other room type, then (unless dominant_only) the others with a marker
         of it. A passage: the regions no marker of any room type stands in, narrowest first."""
         table = self._scores(seg, objects)
+        if is_entry(name) and self.config.rooms.entry_rooms_by_shape:
+            # A foyer: the room-shaped regions first, then the narrow ones; of each, those no
+            # defining marker of a room type stands in, the least marked first.
+            def weight(r: Region) -> float:
+                return max(table.get(r.label, {}).values(), default=0.0)
+
+            weak = [r for r in seg.regions if weight(r) < 1.0 - 1e-9]
+            return sorted(
+                weak, key=lambda r: (self._passage_shaped(r), weight(r), r.width_m, r.label)
+            )
         if is_passage(name):
             free = [r for r in seg.regions if not table.get(r.label)]
             long = [r for r in seg.regions if self._passage_shaped(r) and r not in free]

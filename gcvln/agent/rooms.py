@@ -106,6 +106,22 @@ def room_key(name: str) -> str | None:
     return None
 
 
+# The passages one enters a building by: a room, not a corridor, in most floor plans, which
+# may hold a chair or a cabinet (a marker of no room type but as a second thought).
+ENTRY_ROOMS: tuple[str, ...] = (
+    "foyer", "lobby", "entrance hall", "entrance", "entryway", "entry", "vestibule",
+    "reception", "reception area", "atrium",
+)  # fmt: skip
+
+
+def is_entry(name: str) -> bool:
+    """A foyer, lobby, entrance hall ...: a passage shaped like a room (see ENTRY_ROOMS)."""
+    if not is_passage(name):
+        return False
+    text = _words(name)
+    return any(text == p or text.endswith(" " + p) for p in ENTRY_ROOMS)
+
+
 def is_passage(name: str) -> bool:
     """A hall, corridor, foyer ...: a space no object marks (see PASSAGE_ROOMS)."""
     if room_key(name) is not None:

@@ -3,7 +3,7 @@
 Each instruction failed on `testbench plan` before the rule that fixes it (a room left through
 its door, a room left whose markers name another room, a door 12 m down a corridor, a stop in
 front of a cabinet, a room entered from behind its wall, a door off the hall one stands in,
-the TV of the room just entered)
+the TV of the room just entered, a foyer beside a hallway)
 and is reached now; the rule's config switch brings the old outcome back.
 """
 
@@ -137,6 +137,26 @@ instruction: Go into the bedroom, then stop right in front of the TV.
 goal: {at: [4.68, 10.5], radius: 1.0}
 """
 
+FOYER = """name: foyer_beside_the_hallway
+world:
+  rooms:
+    - {name: living_room, min: [0, 0], max: [5, 5]}
+    - {name: hallway, min: [5, 0], max: [6.4, 10]}
+    - {name: foyer, min: [6.4, 5], max: [10, 9]}
+  doors:
+    - {at: [5, 2.5], width: 1.0}
+    - {at: [6.4, 7.0], width: 1.0}
+  objects:
+    - {class: sofa, at: [2.5, 4.5], yaw: 180, size: [1.8, 0.9, 0.85]}
+    - {class: tv, at: [2.5, 0.3]}
+    - {class: plant, at: [5.7, 9.6]}
+    - {class: chair, at: [8.0, 8.6], yaw: 180}
+    - {class: cabinet, at: [9.7, 6.0], yaw: 90, size: [1.2, 0.45, 1.0]}
+    - {class: plant, at: [9.6, 8.6]}
+instruction: Walk to the foyer and stop next to the plant.
+goal: {at: [9.0, 8.0], radius: 1.0}
+"""
+
 
 def _write(tmp_path: Path, body: str, at: str, yaw: int) -> Path:
     path = tmp_path / "scenario.yaml"
@@ -179,6 +199,10 @@ CASES = [
     # the door, so the line of sight alone ranks the living room's first.
     pytest.param(ROOM_ENTERED, "[3.34, 4.24]", 100, "solver.same_room_first", True,
                  id="the_instance_in_the_room_entered"),
+    # The hallway is unmarked and narrow, the foyer beside it holds a chair and a cabinet: as
+    # a corridor the foyer would be the hallway, with its own plant.
+    pytest.param(FOYER, "[2, 2.5]", 0, "rooms.entry_rooms_by_shape", True,
+                 id="a_foyer_is_a_room_not_a_corridor"),
 ]
 
 
