@@ -126,12 +126,12 @@ class SolverConfig:
     # by the stairs" lands in the next room and "through the door" in the room beside; False:
     # the paper's sets).
     object_line_of_sight: bool = True
+    line_of_sight_skip_m: float = 0.15
     # With rooms.segments, an instance in the region the stage's search starts in ranks before
     # one in another region when their constraint scores tie ("go into the bedroom, then stop
     # in front of the TV": the bedroom's TV); doors are left out, they stand between two
     # (False: only the line of sight and the direction rank them).
     same_room_first: bool = True
-    line_of_sight_skip_m: float = 0.15
     # "stop in front of the TV", "wait at the foot of the bed": the stop stands beyond the face
     # opposite the one against a wall (gcvln.solver.object_side; a plain near when the map
     # shows no face against a wall, or when no stop beyond it is found). Project choice:
@@ -273,12 +273,12 @@ class RoomsConfig:
     # With segments, halls, corridors and foyers are located by their shape too ("walk out
     # into the hall"); off, a passage is relaxed to type 4 as a room without markers.
     locate_passages: bool = True
+    # With locate_passages, a foyer, lobby or entrance hall is sought among the regions whose
+    # markers weigh less than one defining marker of a room type (a chair alone, 0.3), room-
+    # shaped ones before narrow ones (False: as a corridor: unmarked regions, narrowest first).
+    entry_rooms_by_shape: bool = True
     # A hall or corridor is a region at most this wide (twice its largest clearance) and this
     # many times as long as wide.
-    # With locate_passages, a foyer, lobby or entrance hall is sought among the regions no
-    # defining marker of a room type stands in, room-shaped ones before narrow ones (False:
-    # as a corridor: unmarked regions, narrowest first).
-    entry_rooms_by_shape: bool = True
     passage_max_width_m: float = 2.6
     passage_min_elongation: float = 2.5
     object_room_depth_m: float = 0.3

@@ -88,11 +88,13 @@ class RoomLocator:
     ) -> list[Region]:
         """The regions that may be room `name`, best first: those whose markers say `name`
         more than any other room type, then (unless dominant_only) the others with a marker
-        of it. A passage: the regions no marker of any room type stands in, narrowest first."""
+        of it. A passage: the regions no marker of any room type stands in, narrowest first;
+        a foyer (rooms.entry_rooms_by_shape): the regions whose markers weigh less than one
+        defining marker, room-shaped before narrow and long, the least marked first."""
         table = self._scores(seg, objects)
         if is_entry(name) and self.config.rooms.entry_rooms_by_shape:
-            # A foyer: the room-shaped regions first, then the narrow ones; of each, those no
-            # defining marker of a room type stands in, the least marked first.
+            # A foyer may hold a chair or a plant: regions whose markers weigh less than one
+            # defining marker, room-shaped before narrow ones, the least marked first.
             def weight(r: Region) -> float:
                 return max(table.get(r.label, {}).values(), default=0.0)
 

@@ -396,7 +396,8 @@ class _ClauseReader:
             j = i + 1
             while j < i + 5 and self.at(j) in _TURN_AROUND_FILLERS:
                 j += 1  # "turn all the way around", "turn yourself completely round"
-            if j > i + 1 and self.at(j) in ("around", "round"):
+            fillers = set(self.t[i + 1 : j]) - {"the"}  # "face the round table" is no turn
+            if base != "face" and fillers and self.at(j) in ("around", "round"):
                 c.turn_around = True
                 return j + 1
             return i + 1

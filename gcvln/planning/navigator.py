@@ -98,7 +98,7 @@ class LocalNavigator:
     def _blocked(self, grid: OccupancyGrid, fallback: bool = False) -> BoolArray:
         """Cells the robot's centre must not enter: the obstacles inflated by the footprint
         radius; the fallback's (`fallback`) inflated by `squeeze_m` less, with the driven
-        trail's free cells open when `trail_passable`."""
+        trail's cells open when `trail_passable` (occupied ones too: gcvln.planning.trail)."""
         radius = self.robot.footprint_radius_m
         if not fallback:
             return grid.inflated(radius)

@@ -79,6 +79,12 @@ def test_turns_fold_into_the_next_stage(text: str, direction: Direction, turn: f
     assert g.stages[0].turn_deg == turn
 
 
+def test_facing_a_round_table_is_no_turn_around() -> None:
+    g = graph("Face the round table and walk forward.")
+    assert g.stages[0].direction is not Direction.BACK
+    assert nodes("Face the round table and walk forward.") == [("round table", Relation.FRONT)]
+
+
 def test_turn_into_a_place_is_one_moving_stage() -> None:
     g = graph("Turn right into the pantry.")
     assert [s.direction for s in g.stages] == [Direction.RIGHT]
