@@ -22,29 +22,23 @@ _PLUS = np.array([(0, 0), (1, 0), (-1, 0), (0, 1), (0, -1)], dtype=np.int64)
 
 
 class DrivenTrail:
-    """Centre positions the robot has stood on, at most `spacing_m` apart; a step longer than
-    `max_gap_m` (a jump of the pose estimate, not a drive) is not filled in."""
+    """Centre positions the robot has stood on, at most `spacing_m` apart."""
 
-    def __init__(self, spacing_m: float = 0.025, max_gap_m: float = 0.3) -> None:
+    def __init__(self, spacing_m: float = 0.025) -> None:
         self.spacing_m = spacing_m
-        self.max_gap_m = max_gap_m
         self._xy: list[tuple[float, float]] = []
 
     def __len__(self) -> int:
         return len(self._xy)
 
     def add(self, xy: tuple[float, float]) -> None:
-        """Record the centre at `xy` (odom, m), filling a gap longer than the spacing and at
-        most `max_gap_m`."""
+        """Record the centre at `xy` (odom, m), filling a gap longer than the spacing."""
         if not self._xy:
             self._xy.append(xy)
             return
         last = self._xy[-1]
         gap = math.dist(last, xy)
         if gap < self.spacing_m:
-            return
-        if gap > self.max_gap_m:
-            self._xy.append(xy)  # the robot did not drive the straight line between
             return
         steps = math.ceil(gap / self.spacing_m)
         for k in range(1, steps + 1):

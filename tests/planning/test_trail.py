@@ -42,7 +42,7 @@ def test_a_door_as_wide_as_the_footprint_is_planned_through_on_the_squeeze(
 
 def test_a_diagonal_trail_is_one_four_connected_strip_over_cells_now_held_occupied() -> None:
     frame = GridFrame((0.0, 0.0), 0.05, (40, 40))
-    trail = DrivenTrail(max_gap_m=2.0)
+    trail = DrivenTrail()
     trail.add((0.3, 0.3))
     trail.add((1.5, 1.5))  # one long step: filled at the spacing
     assert len(trail) > 40
@@ -75,11 +75,3 @@ def test_the_way_back_through_a_squeeze_stays_open_only_with_the_trail(
     assert out.plan is not None
     assert out.plan.snapped is (not trail_passable)
 
-
-def test_a_jump_of_the_pose_is_not_filled_in() -> None:
-    trail = DrivenTrail(spacing_m=0.025, max_gap_m=0.3)
-    trail.add((0.0, 0.0))
-    trail.add((2.0, 0.0))  # 2 m in one step: a relocalisation, not a drive through the wall
-    assert len(trail) == 2
-    trail.add((2.2, 0.0))  # a drive step: filled at the spacing
-    assert len(trail) >= 2 + 8
