@@ -44,7 +44,7 @@ from gcvln.agent.explore import (
     reachable_domain,
 )
 from gcvln.agent.map_view import MapView
-from gcvln.agent.room_locator import DOOR_WORDS, RoomLocator
+from gcvln.agent.room_locator import RoomLocator, is_door
 from gcvln.agent.room_segments import (
     RegionBandTerm,
     Segmentation,
@@ -370,13 +370,20 @@ class NodeSolver:
         not the living room's). None for doors, which stand between two regions."""
         if not (self.config.solver.same_room_first and self.config.rooms.segments):
             return None
-        if any(word in name.lower() for word in DOOR_WORDS):
+        if is_door(name):
             return None
-        seg = self._segmentation()
-        here = seg.label_at(origin_xy)
-        if here == 0:
-            return None
-        return lambda xy: seg.label_at(xy) not in (0, here)
+
+        rooms: list[tuple[Segmentation, int]] = []
+
+        def elsewhere(xy: XY) -> bool:
+            # The rooms are segmented on the first call: most solves never rank two candidates.
+            if not rooms:
+                seg = self._segmentation()
+                rooms.append((seg, seg.label_at(origin_xy)))
+            seg, here = rooms[0]
+            return here != 0 and seg.label_at(xy) not in (0, here)
+
+        return elsewhere
 
     def _segmentation(self, objects: Sequence[ObjectCandidate] | None = None) -> Segmentation:
         """The map's rooms (from `objects`, default the view's candidates now)."""

@@ -37,7 +37,7 @@ from gcvln.instruction.graph import Relation
 from gcvln.mapping.occupancy import OccupancyGrid
 from gcvln.solver.objects import ObjectCandidate
 
-DOOR_WORDS = ("door",)
+_DOOR_WORDS = ("door",)
 
 
 class RoomLocator:
@@ -68,7 +68,7 @@ class RoomLocator:
         if self._cache is not None and self._cache[0] == key:
             return self._cache[1]
         occupied = grid.occupied
-        furniture = _outline_cells(grid, [o for o in objects if not _is_door(o.label)])
+        furniture = _outline_cells(grid, [o for o in objects if not is_door(o.label)])
         walls = occupied & ~furniture
         free = grid.free | (occupied & furniture)
         if stood_xy and not known and self.config.rooms.stood_free_m > 0.0:
@@ -239,8 +239,9 @@ def _discs(grid: OccupancyGrid, centres_xy: Sequence[XY], radius_m: float) -> np
     return out
 
 
-def _is_door(label: str) -> bool:
-    return any(w in label.lower() for w in DOOR_WORDS)
+def is_door(label: str) -> bool:
+    """Whether a label or an instruction's name is a door ("door", "doorway", "front door")."""
+    return any(w in label.lower() for w in _DOOR_WORDS)
 
 
 def _outline_cells(grid: OccupancyGrid, objects: Sequence[ObjectCandidate]) -> np.ndarray:

@@ -114,20 +114,20 @@ ENTRY_ROOMS: tuple[str, ...] = (
 )  # fmt: skip
 
 
+def _ends_in_one_of(name: str, kinds: tuple[str, ...]) -> bool:
+    """Whether the name is one of `kinds` or ends in one ("the long hallway")."""
+    text = _words(name)
+    return any(text == p or text.endswith(" " + p) for p in kinds)
+
+
 def is_entry(name: str) -> bool:
     """A foyer, lobby, entrance hall ...: a passage shaped like a room (see ENTRY_ROOMS)."""
-    if not is_passage(name):
-        return False
-    text = _words(name)
-    return any(text == p or text.endswith(" " + p) for p in ENTRY_ROOMS)
+    return is_passage(name) and _ends_in_one_of(name, ENTRY_ROOMS)
 
 
 def is_passage(name: str) -> bool:
     """A hall, corridor, foyer ...: a space no object marks (see PASSAGE_ROOMS)."""
-    if room_key(name) is not None:
-        return False
-    text = _words(name)
-    return any(text == p or text.endswith(" " + p) for p in PASSAGE_ROOMS)
+    return room_key(name) is None and _ends_in_one_of(name, PASSAGE_ROOMS)
 
 
 def room_markers(name: str) -> tuple[str, ...]:

@@ -139,7 +139,9 @@ def solve_object(
         alignment = np.zeros(len(pool))
     keep = np.flatnonzero(ok)
     hidden = _hidden(pool, origin_xy, sight)
-    away = [elsewhere(c.xy) if elsewhere is not None else False for c in pool]
+    away = np.zeros(len(pool), dtype=bool)
+    if elsewhere is not None and len(keep) > 1:  # one candidate or none: nothing to rank
+        away[keep] = [elsewhere(pool[i].xy) for i in keep]
     ranked = sorted(
         keep.tolist(),
         key=lambda i: (
