@@ -308,14 +308,15 @@ class NavigationTree:
         self._solved.add(node.id)
         self._record("failed", node.level, node.node, node.id, reason=reason)
 
-    def fail_back_to(self, level: int, reason: str) -> None:
-        """The current branch is wrong from its node at `level` down (a room it entered turned
-        out to be another room): that node and the ones below it fail, and the search goes
-        on from that node's siblings."""
+    def fail_back_to(self, branch: TreeNode, reason: str) -> None:
+        """The current branch is wrong from `branch` (a node on it) down: a room it entered
+        turned out to be another room. That node and the ones below it fail, and the search
+        goes on from its siblings (the room's next candidate, or the frontiers found beside
+        it: an exploration above it on the path stays)."""
         path = self.path()
-        target = next((n for n in path if n.level == level), None)
+        target = next((n for n in path if n.id == branch.id), None)
         if target is None:
-            raise GcvlnError(f"the current branch has no node at level {level}")
+            raise GcvlnError(f"branch {branch.id} ({branch.node}) is not on the current branch")
         for n in path[path.index(target) :]:
             self._status[n.id] = Status.FAILED
             for child in self._children[n.id]:

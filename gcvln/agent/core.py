@@ -480,12 +480,14 @@ class GcvlnAgent:
             node = self.k.node(branch.node) if branch.level > 0 else None
             if node is None or node.stage != stage or node.kind is not NodeKind.OBJECT:
                 continue
+            if branch.kind is BranchKind.EXPLORATION:
+                continue  # a frontier explored toward the room, not a region taken for it
             if self.node_solver.room_contradicted(branch.node, branch.xy, origin):
                 self.events.emit(
                     "room_rechecked", f"{branch.node}: the region entered is another room",
                     node=branch.node, level="warning",
                 )  # fmt: skip
-                tree.fail_back_to(branch.level, "the region entered is another room")
+                tree.fail_back_to(branch, "the region entered is another room")
                 return True
         return False
 

@@ -190,8 +190,30 @@ def test_failing_back_to_an_object_tries_its_next_candidate_not_the_waypoints_si
     _solve(tree, (2, 0), (2, 1))  # A1, A2 for w1
     advanced = tree.next_target()
     assert isinstance(advanced, Advance) and advanced.drive_xy == (2, 0)
-    tree.fail_back_to(1, "the region entered is another room")
+    room = next(n for n in tree.path() if n.xy == (1, 0))
+    tree.fail_back_to(room, "the region entered is another room")
     d = tree.next_target()
     assert isinstance(d, Backtrack) and d.node.xy == (0, 1) and d.node.level == 1
-    with pytest.raises(GcvlnError, match="level 9"):
-        tree.fail_back_to(9, "no such level")
+    with pytest.raises(GcvlnError, match="not on the current branch"):
+        tree.fail_back_to(room, "it failed already")
+
+
+def test_failing_back_to_a_room_found_while_exploring_keeps_the_frontiers_beside_it() -> None:
+    """The room was not seen from the start: the robot explored toward frontier E1, took the
+    region R seen from there for it, and R turned out to be another room. The frontier F found
+    beside R at E1 is tried next, not the start's other frontier E2 (the exploration to E1 was
+    not wrong, only R was)."""
+    tree = _tree()
+    _solve(tree, frontiers=[(3, 0), (0, 3)])  # E1, E2
+    explored = tree.next_target()
+    assert isinstance(explored, Advance) and explored.exploration and explored.drive_xy == (3, 0)
+    _solve(tree, (4, 0), frontiers=[(5, 1)])  # R, F
+    tree.next_target()
+    _solve(tree, (4, 1))  # w1 inside R
+    advanced = tree.next_target()
+    assert isinstance(advanced, Advance) and advanced.drive_xy == (4, 1)
+    room = next(n for n in tree.path() if n.xy == (4, 0))
+    tree.fail_back_to(room, "the region entered is another room")
+    d = tree.next_target()
+    assert isinstance(d, Backtrack) and d.node.xy == (5, 1)
+    assert d.node.kind is BranchKind.EXPLORATION and d.node.level == 1
