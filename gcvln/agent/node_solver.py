@@ -122,6 +122,8 @@ class NodeSolve:
 BY_DESIGN = " (by design)"
 # Places the robot stood when solving, kept at least this far apart (the rooms' segmentation).
 _STOOD_SPACING_M = 0.5
+# A point on no region (a doorway, an object against a wall) takes the region within this.
+_ROOM_SNAP_M = 0.8
 
 
 def unlocatable_nodes(
@@ -355,7 +357,9 @@ class NodeSolver:
             self.matcher, travel_rad=travel,
             count_from_xy=self.k.reference_segment_start(node.stage, coords),
             sight=self.obstacle_field() if self.config.solver.object_line_of_sight else None,
-            elsewhere=self._elsewhere(ref.name, search_xy),
+            elsewhere=self._elsewhere(
+                ref.name, self._entered_room_xy(node.stage, coords) or search_xy
+            ),
         )  # fmt: skip
         frontiers = self.frontiers(
             node.stage, level, coords, origin, robot_xy, explored_xy, found=bool(sols)
@@ -364,9 +368,9 @@ class NodeSolver:
             name, Outcome.SOLVED, constraints, tuple(sols), tuple(frontiers), origin, robot_xy
         )
 
-    def _elsewhere(self, name: str, origin_xy: XY) -> Callable[[XY], bool] | None:
+    def _elsewhere(self, name: str, here_xy: XY) -> Callable[[XY], bool] | None:
         """With solver.same_room_first and the rooms: whether a point stands in another region
-        than origin_xy ("go into the bedroom, then stop in front of the TV": the bedroom's TV,
+        than here_xy ("go into the bedroom, then stop in front of the TV": the bedroom's TV,
         not the living room's). None for doors, which stand between two regions."""
         if not (self.config.solver.same_room_first and self.config.rooms.segments):
             return None
@@ -379,11 +383,27 @@ class NodeSolver:
             # The rooms are segmented on the first call: most solves never rank two candidates.
             if not rooms:
                 seg = self._segmentation()
-                rooms.append((seg, seg.label_at(origin_xy)))
+                rooms.append((seg, seg.label_at(here_xy, snap_m=_ROOM_SNAP_M)))
             seg, here = rooms[0]
-            return here != 0 and seg.label_at(xy) not in (0, here)
+            return here != 0 and seg.label_at(xy, snap_m=_ROOM_SNAP_M) not in (0, here)
 
         return elsewhere
+
+    def _entered_room_xy(self, stage: int, coords: Mapping[str, XY]) -> XY | None:
+        """Where the room that this stage or the one before it enters was located (a region's
+        inner point), None when neither enters a located room: the same-room ranking's room,
+        rather than the search's start, which may stand in the doorway."""
+        for s in (stage, stage - 1):
+            for n in self.k.nodes:
+                ref = n.ref
+                if n.stage != s or ref is None or not ref.room or n.name not in coords:
+                    continue
+                if is_passage(ref.name) or ref.motion is RoomMotion.LEAVE:
+                    continue
+                if n.name in self.relaxed or n.name in self._by_markers:
+                    continue
+                return coords[n.name]
+        return None
 
     def _segmentation(self, objects: Sequence[ObjectCandidate] | None = None) -> Segmentation:
         """The map's rooms (from `objects`, default the view's candidates now)."""
