@@ -199,14 +199,18 @@ def generate(split: str, n: int, folder: Path, reuse: bool) -> dict[str, dict[st
 
 def run_agent(
     agent: str, folder: Path, out: Path, workers: int, seeds: int, reuse: bool,
-    names: set[str],
+    names: set[str], overrides: Sequence[str] = (),
 ) -> list[dict[str, Any]]:
     from testbench.runner.suite.run import run_suite
 
     stored = out / "summary.json"
+    stored_overrides = out / "overrides.json"  # the --set keys the stored runs were made with
     if reuse and stored.exists():
         rows = json.loads(stored.read_text())["runs"]
-        if {r.get("scenario") for r in rows} == names and len(rows) == len(names) * seeds:
+        made_with = (json.loads(stored_overrides.read_text())
+                     if stored_overrides.exists() else [])  # fmt: skip
+        if ({r.get("scenario") for r in rows} == names and len(rows) == len(names) * seeds
+                and made_with == list(overrides)):
             print(f"  {agent}: {len(rows)} runs taken from {stored}", file=sys.stderr)
             return list(rows)
 
@@ -217,7 +221,9 @@ def run_agent(
                   file=sys.stderr, flush=True)
 
     summary = run_suite([folder], out, workers=workers, seeds=seeds,
-                        overrides=[f"agent.kind={agent}"], record=False, progress=progress)
+                        overrides=[f"agent.kind={agent}", *overrides], record=False,
+                        progress=progress)
+    stored_overrides.write_text(json.dumps(list(overrides)) + "\n")
     return list(summary.runs)
 
 
@@ -236,6 +242,10 @@ def main(argv: Sequence[str] | None = None) -> int:
                         help="take the set and an agent's runs from --out when an earlier call "
                         "stored them for the same scenarios and seeds")
     parser.add_argument("--md", type=Path, default=None, help="write the tables as markdown")
+    parser.add_argument("--set", dest="overrides", action="append", default=[],
+                        metavar="KEY=VALUE",
+                        help="override a scenario key in every run, as `testbench suite --set` "
+                        "(e.g. agent.params.rooms.recheck_entered=false); repeatable")
     args = parser.parse_args(argv)
     split = SPLITS[args.split]
     n = args.n if args.n is not None else split.n
@@ -244,7 +254,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     out = args.out or REPO / "runs" / f"generalization-{args.split}"
     folder = out / "scenarios"
     print(f"split {args.split} (seed {split.seed}, {split.purpose}): {n} scenarios x "
-          f"{args.seeds} seed{'s' if args.seeds > 1 else ''}, agents {', '.join(args.agents)}",
+          f"{args.seeds} seed{'s' if args.seeds > 1 else ''}, agents {', '.join(args.agents)}"
+          + (f", with {' '.join(args.overrides)}" if args.overrides else ""),
           file=sys.stderr)
     t0 = time.perf_counter()
     info = generate(args.split, n, folder, args.reuse)
@@ -252,7 +263,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     for agent in args.agents:
         t = time.perf_counter()
         rows_by_agent[agent] = run_agent(agent, folder, out / agent, args.workers, args.seeds,
-                                         args.reuse, set(info))
+                                         args.reuse, set(info), args.overrides)
         print(f"  {agent}: {time.perf_counter() - t:.0f} s", file=sys.stderr)
     results = {agent: metrics(rows) for agent, rows in rows_by_agent.items()}
     failures = failure_counts(rows_by_agent)

@@ -6,6 +6,7 @@ import json
 import math
 from collections import Counter
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
 import pytest
@@ -89,6 +90,32 @@ def test_reuse_takes_stored_runs_of_the_same_set(
     assert rows == stored
     with pytest.raises(AssertionError, match="ran the suite"):  # another set: run again
         bench.run_agent("landmark", tmp_path, tmp_path, 2, 1, True, names | {"gen_s1_0002"})
+    # Runs stored without --set are not those of a rule switched off: run again.
+    with pytest.raises(AssertionError, match="ran the suite"):
+        bench.run_agent("landmark", tmp_path, tmp_path, 2, 1, True, names,
+                        ["agent.params.rooms.recheck_entered=false"])
+
+
+def test_set_reaches_every_run_and_is_stored_for_reuse(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import testbench.runner.suite.run as suite
+
+    seen: list[list[str]] = []
+    runs = [_row("gen_s1_0000", True)]
+
+    def fake_suite(*args: Any, overrides: list[str], **kwargs: Any) -> Any:
+        seen.append(list(overrides))
+        (tmp_path / "summary.json").write_text(json.dumps({"runs": runs}))
+        return SimpleNamespace(runs=runs)
+
+    monkeypatch.setattr(suite, "run_suite", fake_suite)
+    switch = ["agent.params.rooms.recheck_entered=false"]
+    bench.run_agent("gcvln", tmp_path, tmp_path, 2, 1, False, {"gen_s1_0000"}, switch)
+    assert seen == [["agent.kind=gcvln", *switch]]
+    # The same switch again: the stored runs are taken.
+    assert bench.run_agent("gcvln", tmp_path, tmp_path, 2, 1, True, {"gen_s1_0000"}, switch)
+    assert len(seen) == 1
 
 
 def test_the_set_is_the_split_and_is_reused(tmp_path: Path, monkeypatch: pytest.MonkeyPatch
