@@ -210,7 +210,7 @@ def run_agent(
         made_with = (json.loads(stored_overrides.read_text())
                      if stored_overrides.exists() else [])  # fmt: skip
         if ({r.get("scenario") for r in rows} == names and len(rows) == len(names) * seeds
-                and made_with == list(overrides)):
+                and sorted(made_with) == sorted(overrides)):
             print(f"  {agent}: {len(rows)} runs taken from {stored}", file=sys.stderr)
             return list(rows)
 
@@ -220,6 +220,7 @@ def run_agent(
             print(f"  [{agent} {done}/{total}] {row.get('scenario')}: {outcome}",
                   file=sys.stderr, flush=True)
 
+    stored_overrides.unlink(missing_ok=True)  # an interrupted run leaves no stale keys
     summary = run_suite([folder], out, workers=workers, seeds=seeds,
                         overrides=[f"agent.kind={agent}", *overrides], record=False,
                         progress=progress)
@@ -268,7 +269,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     results = {agent: metrics(rows) for agent, rows in rows_by_agent.items()}
     failures = failure_counts(rows_by_agent)
     title = (f"Split {args.split} (seed {split.seed}): {n} generated scenarios x {args.seeds} "
-             f"seed{'s' if args.seeds > 1 else ''}")
+             f"seed{'s' if args.seeds > 1 else ''}"
+             + (f", with {' '.join(args.overrides)}" if args.overrides else ""))
     print(title)
     print(text_table(results, failures))
     md = markdown_tables(title, results, failures, breakdown(rows_by_agent, info, "style"),

@@ -122,7 +122,8 @@ class NodeSolve:
 BY_DESIGN = " (by design)"
 # Places the robot stood when solving, kept at least this far apart (the rooms' segmentation).
 _STOOD_SPACING_M = 0.5
-# A point on no region (a doorway, an object against a wall) takes the region within this.
+# The same-room ranking: a point on no region (a doorway, an object against a wall) takes the
+# nearest region within this (wider than Segmentation.label_at's 0.5 m).
 _ROOM_SNAP_M = 0.8
 
 
@@ -358,7 +359,7 @@ class NodeSolver:
             count_from_xy=self.k.reference_segment_start(node.stage, coords),
             sight=self.obstacle_field() if self.config.solver.object_line_of_sight else None,
             elsewhere=self._elsewhere(
-                ref.name, self._entered_room_xy(node.stage, coords) or search_xy
+                ref.name, (*self._entered_room_xy(node.stage, coords), search_xy)
             ),
         )  # fmt: skip
         frontiers = self.frontiers(
@@ -368,10 +369,11 @@ class NodeSolver:
             name, Outcome.SOLVED, constraints, tuple(sols), tuple(frontiers), origin, robot_xy
         )
 
-    def _elsewhere(self, name: str, here_xy: XY) -> Callable[[XY], bool] | None:
+    def _elsewhere(self, name: str, here_xy: Sequence[XY]) -> Callable[[XY], bool] | None:
         """With solver.same_room_first and the rooms: whether a point stands in another region
-        than here_xy ("go into the bedroom, then stop in front of the TV": the bedroom's TV,
-        not the living room's). None for doors, which stand between two regions."""
+        than the first of here_xy that stands on one ("go into the bedroom, then stop in front
+        of the TV": the bedroom's TV, not the living room's). None for doors, which stand
+        between two regions."""
         if not (self.config.solver.same_room_first and self.config.rooms.segments):
             return None
         if is_door(name):
@@ -383,27 +385,35 @@ class NodeSolver:
             # The rooms are segmented on the first call: most solves never rank two candidates.
             if not rooms:
                 seg = self._segmentation()
-                rooms.append((seg, seg.label_at(here_xy, snap_m=_ROOM_SNAP_M)))
+                labels = [seg.label_at(p, snap_m=_ROOM_SNAP_M) for p in here_xy]
+                rooms.append((seg, next((label for label in labels if label), 0)))
             seg, here = rooms[0]
             return here != 0 and seg.label_at(xy, snap_m=_ROOM_SNAP_M) not in (0, here)
 
         return elsewhere
 
-    def _entered_room_xy(self, stage: int, coords: Mapping[str, XY]) -> XY | None:
-        """Where the room that this stage or the one before it enters was located (a region's
-        inner point), None when neither enters a located room: the same-room ranking's room,
-        rather than the search's start, which may stand in the doorway."""
+    def _entered_room_xy(self, stage: int, coords: Mapping[str, XY]) -> tuple[XY, ...]:
+        """Where the room this stage enters was located (the last of its rooms, for "through
+        the kitchen into the bedroom"), else the room the stage before it entered, when this
+        stage names no room: the same-room ranking's room, rather than the search's start,
+        which may stand in the doorway. Empty when a stage leaves its room ("exit the bedroom,
+        stop at the TV"), names a passage, or its room was not located."""
         for s in (stage, stage - 1):
-            for n in self.k.nodes:
-                ref = n.ref
-                if n.stage != s or ref is None or not ref.room or n.name not in coords:
-                    continue
-                if is_passage(ref.name) or ref.motion is RoomMotion.LEAVE:
-                    continue
-                if n.name in self.relaxed or n.name in self._by_markers:
-                    continue
-                return coords[n.name]
-        return None
+            rooms = [n for n in self.k.nodes
+                     if n.stage == s and n.ref is not None and n.ref.room]  # fmt: skip
+            if not rooms:
+                continue
+            last = rooms[-1]
+            ref = last.ref
+            assert ref is not None
+            if (
+                is_passage(ref.name) or ref.motion is RoomMotion.LEAVE
+                or last.name in self.relaxed or last.name in self._by_markers
+                or last.name not in coords
+            ):  # fmt: skip
+                return ()
+            return (coords[last.name],)
+        return ()
 
     def _segmentation(self, objects: Sequence[ObjectCandidate] | None = None) -> Segmentation:
         """The map's rooms (from `objects`, default the view's candidates now)."""
