@@ -254,10 +254,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.error("--n, --seeds and --workers must be at least 1")
     out = args.out or REPO / "runs" / f"generalization-{args.split}"
     folder = out / "scenarios"
+    with_keys = f", with {' '.join(args.overrides)}" if args.overrides else ""
     print(f"split {args.split} (seed {split.seed}, {split.purpose}): {n} scenarios x "
           f"{args.seeds} seed{'s' if args.seeds > 1 else ''}, agents {', '.join(args.agents)}"
-          + (f", with {' '.join(args.overrides)}" if args.overrides else ""),
-          file=sys.stderr)
+          f"{with_keys}", file=sys.stderr)
     t0 = time.perf_counter()
     info = generate(args.split, n, folder, args.reuse)
     rows_by_agent: dict[str, list[dict[str, Any]]] = {}
@@ -269,8 +269,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     results = {agent: metrics(rows) for agent, rows in rows_by_agent.items()}
     failures = failure_counts(rows_by_agent)
     title = (f"Split {args.split} (seed {split.seed}): {n} generated scenarios x {args.seeds} "
-             f"seed{'s' if args.seeds > 1 else ''}"
-             + (f", with {' '.join(args.overrides)}" if args.overrides else ""))
+             f"seed{'s' if args.seeds > 1 else ''}{with_keys}")
     print(title)
     print(text_table(results, failures))
     md = markdown_tables(title, results, failures, breakdown(rows_by_agent, info, "style"),

@@ -44,7 +44,7 @@ from gcvln.agent.explore import (
     reachable_domain,
 )
 from gcvln.agent.map_view import MapView
-from gcvln.agent.room_locator import RoomLocator, is_door
+from gcvln.agent.room_locator import OBJECT_SNAP_M, RoomLocator, is_door
 from gcvln.agent.room_segments import (
     RegionBandTerm,
     Segmentation,
@@ -122,9 +122,6 @@ class NodeSolve:
 BY_DESIGN = " (by design)"
 # Places the robot stood when solving, kept at least this far apart (the rooms' segmentation).
 _STOOD_SPACING_M = 0.5
-# The same-room ranking: a point on no region (a doorway, an object against a wall) takes the
-# nearest region within this (wider than Segmentation.label_at's 0.5 m).
-_ROOM_SNAP_M = 0.8
 
 
 def unlocatable_nodes(
@@ -385,10 +382,10 @@ class NodeSolver:
             # The rooms are segmented on the first call: most solves never rank two candidates.
             if not rooms:
                 seg = self._segmentation()
-                labels = [seg.label_at(p, snap_m=_ROOM_SNAP_M) for p in here_xy]
+                labels = (seg.label_at(p, snap_m=OBJECT_SNAP_M) for p in here_xy)
                 rooms.append((seg, next((label for label in labels if label), 0)))
             seg, here = rooms[0]
-            return here != 0 and seg.label_at(xy, snap_m=_ROOM_SNAP_M) not in (0, here)
+            return here != 0 and seg.label_at(xy, snap_m=OBJECT_SNAP_M) not in (0, here)
 
         return elsewhere
 

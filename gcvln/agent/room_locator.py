@@ -38,6 +38,9 @@ from gcvln.mapping.occupancy import OccupancyGrid
 from gcvln.solver.objects import ObjectCandidate
 
 _DOOR_WORDS = ("door",)
+# An object's centre on no region (against a wall, in a doorway) counts in the nearest region
+# within this (wider than Segmentation.label_at's 0.5 m).
+OBJECT_SNAP_M = 0.8
 
 
 class RoomLocator:
@@ -157,7 +160,7 @@ class RoomLocator:
                 if not hit:
                     continue
                 if label == 0:
-                    label = seg.label_at(o.xy, snap_m=0.8)
+                    label = seg.label_at(o.xy, snap_m=OBJECT_SNAP_M)
                     if label == 0:
                         break
                 if (label, room_type, o.label) in seen:
