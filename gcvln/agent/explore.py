@@ -10,7 +10,7 @@ agent explores toward when an object is not seen yet. A fully known map has no f
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -157,6 +157,7 @@ def frontier_points(
     travel_heading_rad: float | None = None,
     snap_m: float = 1.0,
     range_from_xy: tuple[float, float] | None = None,
+    score_offset: Callable[[tuple[float, float]], float] | None = None,
 ) -> list[Frontier]:
     """Frontier cluster points within r_max_m of origin_xy (of range_from_xy when given: where
     the robot stands after exploring, so a long stage explores on), best first.
@@ -164,8 +165,9 @@ def frontier_points(
     Score: the cluster's size (log) plus twice the cosine between the stage's direction and the
     direction from the origin (no direction: the cosine with `travel_heading_rad`, the
     direction of travel so far, at half that weight, so exploring leads on rather than back;
-    neither: size alone); points nearer than min_distance_m to
-    the origin or within avoid_radius_m of `avoid_xy` (places already explored) are skipped.
+    neither: size alone), plus `score_offset` of the point when given; points nearer than
+    min_distance_m to the origin or within avoid_radius_m of `avoid_xy` (places already
+    explored) are skipped.
     """
     if domain.mask.size == 0:
         return []
@@ -215,6 +217,8 @@ def frontier_points(
         )
         if heading is not None:
             score += weight * ((px - ox) * math.cos(heading) + (py - oy) * math.sin(heading)) / dist
+        if score_offset is not None:
+            score += score_offset((px, py))
         out.append(Frontier((px, py), count, score))
     out.sort(key=lambda f: (-f.score, f.xy))
     return out[:limit]

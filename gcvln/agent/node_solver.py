@@ -309,7 +309,7 @@ class NodeSolver:
                 # room the words enter is another region: explored for first, if any is left.
                 frontiers = (
                     self.frontiers(node.stage, level, coords, origin, robot_xy, explored_xy,
-                                   found=False)
+                                   found=False, room=ref.name)
                     if entering else []
                 )  # fmt: skip
                 if frontiers:
@@ -320,7 +320,8 @@ class NodeSolver:
                 self._by_markers.add(name)
             else:
                 frontiers = self.frontiers(
-                    node.stage, level, coords, origin, robot_xy, explored_xy, found=bool(sols_xy)
+                    node.stage, level, coords, origin, robot_xy, explored_xy, found=bool(sols_xy),
+                    room=ref.name,
                 )
                 if not sols_xy and not frontiers:
                     # Explored and still not seen: as a room without markers always was, the
@@ -697,11 +698,14 @@ class NodeSolver:
         robot_xy: XY,
         explored_xy: Sequence[XY],
         found: bool,
+        room: str | None = None,
     ) -> list[XY]:
         """Points to explore toward for an object of `stage` (solved at tree `level`): frontier
         clusters within r_max of the stage's start, led by the stage's direction (else the
         direction of travel); on a fully known map, which has no frontier, points along the
-        stage's direction from the robot when nothing was `found`."""
+        stage's direction from the robot when nothing was `found`. For `room` (a room being
+        searched for), with rooms.frontier_other_room_penalty, a frontier in a region whose
+        markers say another room type (a toilet when the bedroom is sought) ranks lower."""
         cfg = self.config
         yaw = self.start_yaw_rad
         if self.view.fully_known:
@@ -717,8 +721,30 @@ class NodeSolver:
             limit=cfg.tree.exploration_branches,
             range_from_xy=robot_xy if cfg.tree.explore_from_robot else None,
             travel_heading_rad=self.k.reference_heading_rad(stage, coords, yaw),
+            score_offset=self._other_room_offset(room, robot_xy),
         )  # fmt: skip
         return [f.xy for f in found_points]
+
+    def _other_room_offset(self, room: str | None, robot_xy: XY) -> Callable[[XY], float] | None:
+        """The frontier score's offset while room `room` is sought: minus
+        rooms.frontier_other_room_penalty in a region that is, by its markers, another room
+        type (not the one the robot stands in, whose doorways lead on); None when off."""
+        penalty = self.config.rooms.frontier_other_room_penalty
+        if room is None or penalty <= 0.0 or not self.config.rooms.segments:
+            return None
+        if is_passage(room) or room_key(room) is None:
+            return None
+        objects = self.view.object_candidates()
+        seg = self._segmentation(objects)
+        here = seg.label_at(robot_xy)
+
+        def offset(xy: XY) -> float:
+            label = seg.label_at(xy, snap_m=OBJECT_SNAP_M)
+            if label in (0, here):
+                return 0.0
+            return -penalty if self.rooms.named_otherwise(room, label, seg, objects) else 0.0
+
+        return offset
 
     def domain(
         self, robot_xy: XY, origin_xy: XY, config: AgentConfig | None = None

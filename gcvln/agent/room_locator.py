@@ -127,6 +127,18 @@ class RoomLocator:
             found = [r for r in found if not rank(r)[0]]
         return found
 
+    def named_otherwise(
+        self, name: str, label: int, seg: Segmentation, objects: Sequence[ObjectCandidate]
+    ) -> bool:
+        """True when region `label` is, by its markers, another room type than `name`: one
+        weighs at least a defining marker (a toilet, a bed) and more than `name`'s own."""
+        key = room_key(name)
+        scores = self._scores(seg, objects).get(label, {})
+        if key is None or not scores:
+            return False
+        best_type, best = max(scores.items(), key=lambda kv: (kv[1], kv[0]))
+        return best_type != key and best >= 1.0 - 1e-9 and scores.get(key, 0.0) < best - 1e-9
+
     def marked(self, label: int, seg: Segmentation, objects: Sequence[ObjectCandidate]) -> bool:
         """True when a marker of some room type stands in region `label`."""
         return bool(self._scores(seg, objects).get(label))

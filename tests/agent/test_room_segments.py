@@ -151,3 +151,27 @@ def test_room_names_and_instruction_phrasing() -> None:
     assert "little" not in names and graph.stages[1].turn_deg is not None
     graph = make_decomposer("rules").decompose("Leave the bedroom into the open-plan area.")
     assert all(n.room for n in graph.stages[0].nodes)
+
+
+def test_a_defining_marker_outweighs_two_others_and_names_other_rooms_apart() -> None:
+    """A bed beside a TV and an armchair is a bedroom, not a living room (two secondary markers
+    weigh less than one defining one); the region with the toilet is, for a bedroom search,
+    another room type, and the unmarked corridor is not."""
+    frame, wall = _walls()
+    grid = OccupancyGrid.from_masks(frame, wall)
+    objects = [
+        ObjectCandidate((1.0, 0.8), "bed", outline=Outline((1.0, 0.8), (0.9, 0.6))),
+        ObjectCandidate((3.5, 3.5), "tv", outline=Outline((3.5, 3.5), (0.4, 0.1))),
+        ObjectCandidate((0.6, 3.4), "armchair", outline=Outline((0.6, 3.4), (0.4, 0.4))),
+        ObjectCandidate((6.5, 0.5), "toilet", outline=Outline((6.5, 0.5), (0.3, 0.3))),
+    ]
+    locator = RoomLocator(AgentConfig(), lambda a, b: a == b)
+    seg = locator.segmentation(grid, objects)
+    left, right, corridor = (seg.label_at(p) for p in ((2.0, 2.0), (6.0, 2.0), (6.0, 4.7)))
+    assert [r.label for r in locator.regions_named("bedroom", seg, objects, True)] == [left]
+    assert not locator.regions_named("living room", seg, objects, True)
+    assert locator.named_otherwise("bedroom", right, seg, objects)
+    assert not locator.named_otherwise("bedroom", left, seg, objects)
+    assert not locator.named_otherwise("bedroom", corridor, seg, objects)
+    assert not locator.named_otherwise("bathroom", right, seg, objects)
+    assert locator.named_otherwise("living room", left, seg, objects)
