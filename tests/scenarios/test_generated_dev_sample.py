@@ -19,7 +19,7 @@ from testbench.generate import SPLITS, GenerateOptions, generate_scenario
 
 SAMPLE = 10
 # Successes among the first ten dev scenarios when the threshold was set (see the docstring).
-REACHED = 6
+REACHED = 7
 MIN_SR = (REACHED - 1) / SAMPLE
 
 
