@@ -130,14 +130,15 @@ class RoomLocator:
     def named_otherwise(
         self, name: str, label: int, seg: Segmentation, objects: Sequence[ObjectCandidate]
     ) -> bool:
-        """True when region `label` is, by its markers, another room type than `name`: one
-        weighs at least a defining marker (a toilet, a bed) and more than `name`'s own."""
+        """True when region `label` is, by its markers, another room type than `name`: some
+        type's markers there weigh at least 1 (a defining marker no other type lists, such as a
+        toilet or a bed, or three secondary ones) and more than `name`'s own."""
         key = room_key(name)
         scores = self._scores(seg, objects).get(label, {})
         if key is None or not scores:
             return False
-        best_type, best = max(scores.items(), key=lambda kv: (kv[1], kv[0]))
-        return best_type != key and best >= 1.0 - 1e-9 and scores.get(key, 0.0) < best - 1e-9
+        best = max(scores.values())
+        return best >= 1.0 - 1e-9 and scores.get(key, 0.0) < best - 1e-9
 
     def marked(self, label: int, seg: Segmentation, objects: Sequence[ObjectCandidate]) -> bool:
         """True when a marker of some room type stands in region `label`."""
