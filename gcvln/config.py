@@ -274,7 +274,7 @@ class RoomsConfig:
     # into the hall"); off, a passage is relaxed to type 4 as a room without markers.
     locate_passages: bool = True
     # With locate_passages, a foyer, lobby or entrance hall is sought among the regions whose
-    # markers weigh less than one defining marker of a room type (a chair alone, 0.225), room-
+    # markers weigh less than 1 for every room type (a chair alone, 0.3), room-
     # shaped ones before narrow ones (False: as a corridor: unmarked regions, narrowest first).
     entry_rooms_by_shape: bool = True
     # A hall or corridor is a region at most this wide (twice its largest clearance) and this
@@ -299,9 +299,12 @@ class RoomsConfig:
     # instruction asked for (False: only the named rooms' markers).
     prompt_every_room: bool = True
     # A room type's markers after its first, defining one (gcvln.agent.rooms.ROOM_PRIOR) weigh
-    # this much in naming a region (1: all alike). Under half: two of them (a TV and an
-    # armchair) weigh less than one defining marker (the bed beside them).
-    secondary_marker_weight: float = 0.45
+    # this much in naming a region (1: all alike),
+    secondary_marker_weight: float = 0.6
+    # and a defining marker no other type lists (a bed, a toilet, a sofa, a refrigerator, a
+    # desk) this much: more than two secondary markers of another type (a TV and an armchair
+    # beside the bed; 1: as a shared one, such as the table of the dining and meeting rooms).
+    defining_marker_weight: float = 2.0
     # With segments, while a room is sought, a frontier in a region whose markers say another
     # room type (a toilet seen when the bedroom is sought) scores this much lower (the score is
     # log(size) plus up to 2 for the stage's direction; 0: off, frontiers by size and

@@ -92,12 +92,13 @@ class RoomLocator:
         """The regions that may be room `name`, best first: those whose markers say `name`
         more than any other room type, then (unless dominant_only) the others with a marker
         of it. A passage: the regions no marker of any room type stands in, narrowest first;
-        a foyer (rooms.entry_rooms_by_shape): the regions whose markers weigh less than one
-        defining marker, room-shaped before narrow and long, the least marked first."""
+        a foyer (rooms.entry_rooms_by_shape): the regions whose markers weigh less than 1 (a
+        shared defining marker, as a dining room's table, weighs 0.5), room-shaped before
+        narrow and long, the least marked first."""
         table = self._scores(seg, objects)
         if is_entry(name) and self.config.rooms.entry_rooms_by_shape:
-            # A foyer may hold a chair or a plant: regions whose markers weigh less than one
-            # defining marker, room-shaped before narrow ones, the least marked first.
+            # A foyer may hold a chair or a plant: regions whose markers weigh less than 1,
+            # room-shaped before narrow ones, the least marked first.
             def weight(r: Region) -> float:
                 return max(table.get(r.label, {}).values(), default=0.0)
 
@@ -163,7 +164,10 @@ class RoomLocator:
         if cached is not None and cached[0] is seg and cached[1] == placed:
             return cached[2]
         secondary = self.config.rooms.secondary_marker_weight
-        weights = {room_type: marker_weights(room_type, secondary) for room_type in ROOM_PRIOR}
+        defining = self.config.rooms.defining_marker_weight
+        weights = {
+            room_type: marker_weights(room_type, secondary, defining) for room_type in ROOM_PRIOR
+        }
         out: dict[int, dict[str, float]] = {}
         seen: set[tuple[int, str, str]] = set()
         for o in objects:

@@ -135,17 +135,21 @@ def room_markers(name: str) -> tuple[str, ...]:
     return ROOM_PRIOR[key] if key is not None else ()
 
 
-def marker_weights(name: str, secondary: float = 1.0) -> dict[str, float]:
+def marker_weights(name: str, secondary: float = 1.0, defining: float = 1.0) -> dict[str, float]:
     """Each marker of the room's type with how much it tells: 1 over the number of room types
     that list it (a toilet says bathroom, a sink says kitchen or bathroom), times `secondary`
     for all but the type's first, defining marker (a bed says bedroom more than an armchair
-    says living room)."""
+    says living room), and times `defining` for a defining marker no other type lists (a bed
+    beside a TV and an armchair is still a bedroom)."""
     markers = room_markers(name)
-    return {
-        m: (1.0 if i == 0 else secondary)
-        / sum(1 for listed in ROOM_PRIOR.values() if m in listed)
-        for i, m in enumerate(markers)
-    }
+    out = {}
+    for i, m in enumerate(markers):
+        listed = sum(1 for ms in ROOM_PRIOR.values() if m in ms)
+        if i > 0:
+            out[m] = secondary / listed
+        else:
+            out[m] = (defining if listed == 1 else 1.0) / listed
+    return out
 
 
 @dataclass(frozen=True)

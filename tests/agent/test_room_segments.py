@@ -175,3 +175,21 @@ def test_a_defining_marker_outweighs_two_others_and_names_other_rooms_apart() ->
     assert not locator.named_otherwise("bedroom", corridor, seg, objects)
     assert not locator.named_otherwise("bathroom", right, seg, objects)
     assert locator.named_otherwise("living room", left, seg, objects)
+
+
+def test_a_kitchen_with_a_table_is_a_kitchen_before_its_refrigerator_is_seen() -> None:
+    """A counter, a sink, a table and chairs: the kitchen's secondary markers outweigh the
+    table (the first marker of two room types, so half of one) and the chairs."""
+    frame, wall = _walls()
+    grid = OccupancyGrid.from_masks(frame, wall)
+    objects = [
+        ObjectCandidate((0.5, 3.4), "counter", outline=Outline((0.5, 3.4), (0.3, 0.5))),
+        ObjectCandidate((0.5, 2.4), "sink", outline=Outline((0.5, 2.4), (0.3, 0.3))),
+        ObjectCandidate((2.0, 1.5), "table", outline=Outline((2.0, 1.5), (0.6, 0.4))),
+        ObjectCandidate((2.0, 0.8), "chair", outline=Outline((2.0, 0.8), (0.2, 0.2))),
+    ]
+    locator = RoomLocator(AgentConfig(), lambda a, b: a == b)
+    seg = locator.segmentation(grid, objects)
+    left = seg.label_at((2.0, 2.0))
+    assert [r.label for r in locator.regions_named("kitchen", seg, objects, True)] == [left]
+    assert not locator.regions_named("dining room", seg, objects, True)

@@ -91,7 +91,7 @@ def test_the_sought_rooms_own_markers_are_no_reason_to_rank_lower() -> None:
 
 
 def test_markers_that_weigh_less_than_a_defining_one_are_no_reason_either() -> None:
-    """A counter and a sink (0.45 + 0.225 for the kitchen) do not yet make the east room a
+    """A counter and a sink (0.6 + 0.3 for the kitchen) do not yet make the east room a
     kitchen: it stays first for the bedroom."""
     kitchen_hints = [_object((8.5, 4.0), "counter"), _object((6.0, 4.0), "sink")]
     x, _ = _first_frontier("bedroom", kitchen_hints)
