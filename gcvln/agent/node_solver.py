@@ -732,8 +732,8 @@ class NodeSolver:
         penalty = self.config.rooms.frontier_other_room_penalty
         if room is None or penalty <= 0.0 or not self.config.rooms.segments:
             return None
-        if is_passage(room) or room_key(room) is None:
-            return None
+        if room_key(room) is None:
+            return None  # a passage, a foyer or a room type without markers: nothing to compare
         objects = self.view.object_candidates()
         seg = self._segmentation(objects)
         here = seg.label_at(robot_xy)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from gcvln.agent.room_locator import RoomLocator
-from gcvln.agent.room_segments import region_band, segment_rooms, wall_angle_rad
+from gcvln.agent.room_segments import Segmentation, region_band, segment_rooms, wall_angle_rad
 from gcvln.agent.rooms import is_passage, room_key
 from gcvln.config import AgentConfig
 from gcvln.geometry.grid import GridFrame
@@ -52,6 +52,18 @@ def _walls(angle_deg: float = 0.0) -> tuple[GridFrame, np.ndarray]:
     box(3.95, 4.05, 0.0, 1.5)  # middle wall, door at y 1.5-2.5
     box(3.95, 4.05, 2.5, 4.0)
     return frame, wall
+
+
+def _thing(label: str, xy: tuple[float, float], half_m: tuple[float, float]) -> ObjectCandidate:
+    """An object on the map: its label, centre and footprint half-sizes (metres)."""
+    return ObjectCandidate(xy, label, outline=Outline(xy, half_m))
+
+
+def _located(objects: list[ObjectCandidate]) -> tuple[RoomLocator, Segmentation]:
+    """The rooms of the `_walls` layout with `objects` on it (exact label matching)."""
+    frame, wall = _walls()
+    locator = RoomLocator(AgentConfig(), lambda a, b: a == b)
+    return locator, locator.segmentation(OccupancyGrid.from_masks(frame, wall), objects)
 
 
 def test_doorways_cut_rooms_and_the_corridor_stays_whole() -> None:
@@ -103,15 +115,12 @@ def test_region_band_inside_and_just_outside() -> None:
 
 
 def test_markers_name_regions_and_a_passage_is_the_corridor() -> None:
-    frame, wall = _walls()
-    grid = OccupancyGrid.from_masks(frame, wall)
     objects = [
-        ObjectCandidate((1.0, 0.8), "bed", outline=Outline((1.0, 0.8), (0.9, 0.6))),
-        ObjectCandidate((6.5, 0.5), "toilet", outline=Outline((6.5, 0.5), (0.3, 0.3))),
-        ObjectCandidate((7.5, 3.5), "sink", outline=Outline((7.5, 3.5), (0.3, 0.25))),
+        _thing("bed", (1.0, 0.8), (0.9, 0.6)),
+        _thing("toilet", (6.5, 0.5), (0.3, 0.3)),
+        _thing("sink", (7.5, 3.5), (0.3, 0.25)),
     ]
-    locator = RoomLocator(AgentConfig(), lambda a, b: a == b)
-    seg = locator.segmentation(grid, objects)
+    locator, seg = _located(objects)
     bedroom = locator.regions_named("master bedroom", seg, objects)
     bathroom = locator.regions_named("the restroom", seg, objects)
     hall = locator.regions_named("hallway", seg, objects)
@@ -157,16 +166,13 @@ def test_a_defining_marker_outweighs_two_others_and_names_other_rooms_apart() ->
     """A bed beside a TV and an armchair is a bedroom, not a living room (two secondary markers
     weigh less than one defining one); the region with the toilet is, for a bedroom search,
     another room type, and the unmarked corridor is not."""
-    frame, wall = _walls()
-    grid = OccupancyGrid.from_masks(frame, wall)
     objects = [
-        ObjectCandidate((1.0, 0.8), "bed", outline=Outline((1.0, 0.8), (0.9, 0.6))),
-        ObjectCandidate((3.5, 3.5), "tv", outline=Outline((3.5, 3.5), (0.4, 0.1))),
-        ObjectCandidate((0.6, 3.4), "armchair", outline=Outline((0.6, 3.4), (0.4, 0.4))),
-        ObjectCandidate((6.5, 0.5), "toilet", outline=Outline((6.5, 0.5), (0.3, 0.3))),
+        _thing("bed", (1.0, 0.8), (0.9, 0.6)),
+        _thing("tv", (3.5, 3.5), (0.4, 0.1)),
+        _thing("armchair", (0.6, 3.4), (0.4, 0.4)),
+        _thing("toilet", (6.5, 0.5), (0.3, 0.3)),
     ]
-    locator = RoomLocator(AgentConfig(), lambda a, b: a == b)
-    seg = locator.segmentation(grid, objects)
+    locator, seg = _located(objects)
     left, right, corridor = (seg.label_at(p) for p in ((2.0, 2.0), (6.0, 2.0), (6.0, 4.7)))
     assert [r.label for r in locator.regions_named("bedroom", seg, objects, True)] == [left]
     assert not locator.regions_named("living room", seg, objects, True)
@@ -180,16 +186,13 @@ def test_a_defining_marker_outweighs_two_others_and_names_other_rooms_apart() ->
 def test_a_kitchen_with_a_table_is_a_kitchen_before_its_refrigerator_is_seen() -> None:
     """A counter, a sink, a table and chairs: the kitchen's secondary markers outweigh the
     table (the first marker of two room types, so half of one) and the chairs."""
-    frame, wall = _walls()
-    grid = OccupancyGrid.from_masks(frame, wall)
     objects = [
-        ObjectCandidate((0.5, 3.4), "counter", outline=Outline((0.5, 3.4), (0.3, 0.5))),
-        ObjectCandidate((0.5, 2.4), "sink", outline=Outline((0.5, 2.4), (0.3, 0.3))),
-        ObjectCandidate((2.0, 1.5), "table", outline=Outline((2.0, 1.5), (0.6, 0.4))),
-        ObjectCandidate((2.0, 0.8), "chair", outline=Outline((2.0, 0.8), (0.2, 0.2))),
+        _thing("counter", (0.5, 3.4), (0.3, 0.5)),
+        _thing("sink", (0.5, 2.4), (0.3, 0.3)),
+        _thing("table", (2.0, 1.5), (0.6, 0.4)),
+        _thing("chair", (2.0, 0.8), (0.2, 0.2)),
     ]
-    locator = RoomLocator(AgentConfig(), lambda a, b: a == b)
-    seg = locator.segmentation(grid, objects)
+    locator, seg = _located(objects)
     left = seg.label_at((2.0, 2.0))
     assert [r.label for r in locator.regions_named("kitchen", seg, objects, True)] == [left]
     assert not locator.regions_named("dining room", seg, objects, True)
